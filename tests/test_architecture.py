@@ -54,6 +54,12 @@ ALLOWED: dict[str, set[str]] = {
 }
 
 
+# the layers that may import inside a function and print: the cli package, and the
+# console script's entry point bopreport/__main__.py, which imports the CLI inside a
+# guard so that a Ctrl-C during that import gets the CLI's one line, not a traceback
+LAZY_AND_PRINTING = {"cli", "__main__"}
+
+
 def module_name(path: Path, root: Path) -> str:
     rel = path.relative_to(root.parent).with_suffix("")
     parts = list(rel.parts)
@@ -132,8 +138,9 @@ def check_package(root: Path) -> tuple[list[str], dict[str, set[str]]]:
         graph.setdefault(module, set())
         for target, node in _imports(tree, module, path.name == "__init__.py", root):
             where = f"{path.relative_to(root.parent)}:{node.lineno}"
-            # the cli package (bopreport.cli and every module under it) imports lazily
-            if id(node) in in_function and src != "cli":
+            # the cli package (bopreport.cli and every module under it) imports lazily,
+            # and so does the entry point (it guards the CLI's import against Ctrl-C)
+            if id(node) in in_function and src not in LAZY_AND_PRINTING:
                 problems.append(f"{where}: import of {target} inside a function")
             dst = layer_of(target)
             if not _allowed(src, dst):
@@ -252,7 +259,7 @@ def printing_outside_cli(root: Path) -> list[str]:
     part that prints; the library returns what it found)."""
     problems = []
     for path in sorted(root.rglob("*.py")):
-        if layer_of(module_name(path, root)) == "cli":
+        if layer_of(module_name(path, root)) in LAZY_AND_PRINTING:
             continue
         where = path.relative_to(root.parent)
         for node in ast.walk(ast.parse(path.read_text(), str(path))):
