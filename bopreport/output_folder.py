@@ -366,9 +366,11 @@ def manifest_bytes(stage: Path, input_file: str | None, input_sha256: str | None
 
 
 @contextlib.contextmanager
-def _signals_deferred() -> Iterator[None]:
-    """Ctrl-C or SIGTERM waits until both renames are done (a handler in between would
-    have to undo the first one); SIGKILL cannot wait, which :func:`recover` handles."""
+def signals_deferred() -> Iterator[None]:
+    """Ctrl-C or SIGTERM waits until the block is done: both renames of a swap (a handler
+    in between would have to undo the first one), or a staging folder's creation (an
+    interrupt between its mkdir and its owner would leave it behind); SIGKILL cannot
+    wait, which :func:`recover` handles."""
     block = getattr(signal, "pthread_sigmask", None)
     if block is None:
         yield
@@ -384,7 +386,7 @@ def swap_in(stage: Path, target: Path) -> None:
     """Replace ``target`` by ``stage``: two renames, then the old folder is removed.
     Call under :func:`folder_lock`. On failure the old folder is back at ``target``."""
     aside = None
-    with _signals_deferred():
+    with signals_deferred():
         if os.path.lexists(target):
             aside = _unique(target, "previous")
             os.rename(target, aside)

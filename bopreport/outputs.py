@@ -46,6 +46,7 @@ from bopreport.output_folder import (
     output_fault,
     prepare_output_dir,
     recover,
+    signals_deferred,
     swap_in,
 )
 
@@ -235,9 +236,20 @@ class OutputSet:
     ):
         self.target = Path(target)
         self._input = (input_file, input_sha256)
-        self._stage, self._owner = new_staging(self.target)
         self._names: list[Path] = []
-        self._done = False
+        self._done = True  # nothing to release until the staging folder exists
+        try:
+            # a Ctrl-C that lands between the staging folder's mkdir and this object's
+            # knowing it would leave the folder behind: it waits until the folder is
+            # ours, then discards it (tests/test_interrupts.py sends SIGINT the moment
+            # the folder appears)
+            with signals_deferred():
+                self._stage, self._owner = new_staging(self.target)
+                self._done = False
+        except BaseException:
+            if not self._done:
+                self.discard()
+            raise
 
     # -- staging
     def path(self, name: str) -> Path:
