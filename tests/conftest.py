@@ -15,6 +15,9 @@ from tests.cli_inprocess import invoke
 
 ROOT = Path(__file__).resolve().parents[1]
 THESIS = ROOT / "input_sheets" / "thesis_case.xlsx"
+# make_edited(drop=NO_STUDY): a build without the uncertainty study (about 3 s of CPU and
+# a figure less), for tests that read something else of a build
+NO_STUDY = ("Uncertainty", "Study")
 
 
 # Modules that read one shared, expensive result run on the same xdist worker, so that it

@@ -20,7 +20,7 @@ from pypdf import PdfReader
 
 from bopreport.report.format import fmt_time
 from tests.cli_inprocess import invoke
-from tests.conftest import THESIS, make_edited
+from tests.conftest import NO_STUDY, THESIS, make_edited
 
 SECTIONS = ("Summary", "Pressure margins", "Inputs", "Method")
 HOSTILE = '<img src="file:///etc/passwd">'
@@ -33,6 +33,7 @@ def builds(tmp_path_factory):
     hostile = make_edited(
         src,
         {"Project": {"project_name": HOSTILE}, "DrillPipe": {"present": "no"}},
+        drop=NO_STUDY,  # the thesis build below runs the study; these two need none
         name="hostile.xlsx",
     )
     # 800 kN of seal friction is more than the 1500 psi regulator gives on the thesis
@@ -44,6 +45,7 @@ def builds(tmp_path_factory):
             "Friction": {"coulomb_force": (800, "kN"), "static_force": (800, "kN")},
             "DrillPipe": {"present": "no"},
         },
+        drop=NO_STUDY,
         name="weak.xlsx",
     )
     thesis_hash = hashlib.sha256(THESIS.read_bytes()).hexdigest()

@@ -27,7 +27,7 @@ from pypdf import PdfReader
 
 from bopreport import cli
 from bopreport.outputs import OutputPathError, OutputSet, safe_output_dir, sanitise_stem
-from tests.conftest import cli_command, find_row, make_edited
+from tests.conftest import NO_STUDY, cli_command, find_row, make_edited
 
 # A file name with backslashes, a space, a shell separator and dots; its stem becomes
 # the folder name "a_b_rm_x" inside the output folder.
@@ -82,7 +82,8 @@ def hostile(tmp_path_factory):
     root = tmp_path_factory.mktemp("root")  # everything the build may touch is in here
     out = root / "out"
     params = {"DrillPipe": {"present": "no"}}  # one closing scenario: a shorter build
-    path = make_edited(src, params, fn=_hostile_cells, name=HOSTILE_NAME)
+    # and no uncertainty study (speed: these builds are about text, paths and signals)
+    path = make_edited(src, params, drop=NO_STUDY, fn=_hostile_cells, name=HOSTILE_NAME)
     proc = _build([path, "-o", out], cwd=root)
     stdout, stderr = proc.communicate(timeout=300)
     return SimpleNamespace(
@@ -168,6 +169,7 @@ def interrupted(hostile, tmp_path_factory):
     changed = make_edited(
         src2,
         {"DrillPipe": {"present": "no"}, "Supply": {"regulator_pressure": (1400, "psi")}},
+        drop=NO_STUDY,
         fn=_hostile_cells,
         name=HOSTILE_NAME,
     )

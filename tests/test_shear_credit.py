@@ -31,7 +31,7 @@ from bopreport.simulation.requirement import chamber_pressures
 from bopreport.simulation.solver import simulate
 from bopreport.studies.regulator import minimum_regulator_pressure
 from bopreport.workbook.validate import load_parameters
-from tests.conftest import make_edited
+from tests.conftest import NO_STUDY, make_edited
 
 GIVEN_780 = {"DrillPipe": {"shear_method": "given", "shear_force": (780, "kN")}}
 
@@ -194,7 +194,8 @@ def test_minimum_regulator_pressure_does_not_count_a_surge_shear(edited) -> None
 def test_the_same_answer_in_json_cli_and_pdf(tmp_path, run_cli) -> None:
     """Done-when of issue 10: the 780 kN workbook fails with "not credited" and the same
     numbers in results.json, the CLI's output and the PDF."""
-    wb = make_edited(tmp_path, GIVEN_780, name="given780.xlsx")
+    # no uncertainty study: this test reads the shear answer (speed; the study is tested apart)
+    wb = make_edited(tmp_path, GIVEN_780, drop=NO_STUDY, name="given780.xlsx")
     out = tmp_path / "out"
     proc = run_cli("build", wb, "-o", out)
     assert proc.returncode == 0, proc.stderr

@@ -22,7 +22,7 @@ from bopreport.workbook.cells import MAX_NAME
 from bopreport.workbook.reader import read_workbook
 from bopreport.workbook.validate import load_workbook
 from tests.cli_inprocess import invoke
-from tests.conftest import THESIS, cli_command, make_edited
+from tests.conftest import NO_STUDY, THESIS, cli_command, make_edited
 from tests.validation_cases import (
     piping_row,
     set_key,
@@ -183,7 +183,7 @@ def test_time_budgets_have_upper_bounds(tmp_path, key, value):
 
 
 def test_attachment_is_the_bytes_that_were_hashed_not_the_file_now(tmp_path):
-    path = make_edited(tmp_path, {"DrillPipe": {"present": "no"}})
+    path = make_edited(tmp_path, {"DrillPipe": {"present": "no"}}, drop=NO_STUDY)  # speed
     before = path.read_bytes()
     result = pipeline.build(path)
     path.write_bytes(THESIS.read_bytes())  # saved again during the build
