@@ -35,6 +35,7 @@ import secrets
 import shutil
 import signal
 import stat
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -370,22 +371,43 @@ def signals_deferred() -> Iterator[None]:
     """Ctrl-C or SIGTERM waits until the block is done: both renames of a swap (a handler
     in between would have to undo the first one), or a staging folder's creation (an
     interrupt between its mkdir and its owner would leave it behind); SIGKILL cannot
-    wait, which :func:`recover` handles."""
-    block = getattr(signal, "pthread_sigmask", None)
-    if block is None:
+    wait, which :func:`recover` handles.
+
+    The hold is on Python's handlers, not the thread's signal mask: a build has more
+    threads (the pool's manager, the progress display), the kernel hands a signal the
+    main thread blocks to one of them, and Python then runs the handler in the main
+    thread at once (tests/test_staging_signals.py). A signal held is raised again, to
+    the handler that was in place, when the block ends.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        # handlers run in the main thread only, so nothing interrupts this one (and only
+        # the main thread may set them)
         yield
         return
-    old = block(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    held: list[int] = []
+
+    def hold(signum: int, _frame: object) -> None:
+        held.append(signum)
+
+    previous = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if signal.getsignal(sig) is not None:  # None: set outside Python, left alone
+            previous[sig] = signal.signal(sig, hold)
     try:
         yield
     finally:
-        block(signal.SIG_SETMASK, old)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        for sig in dict.fromkeys(held):
+            signal.raise_signal(sig)
 
 
 def swap_in(stage: Path, target: Path) -> None:
     """Replace ``target`` by ``stage``: two renames, then the old folder is removed.
     Call under :func:`folder_lock`. On failure the old folder is back at ``target``."""
     aside = None
+    # the old folder's removal is inside the hold too: an interrupt right after the
+    # renames would leave it aside (harmless: the next build's recover removes it)
     with signals_deferred():
         if os.path.lexists(target):
             aside = _unique(target, "previous")
@@ -397,9 +419,9 @@ def swap_in(stage: Path, target: Path) -> None:
                 with contextlib.suppress(OSError):
                     os.rename(aside, target)
             raise
-    fsync_dir(target.parent)
-    if aside is not None:
-        _remove(aside)
+        fsync_dir(target.parent)
+        if aside is not None:
+            _remove(aside)
 
 
 def fsync_dir(folder: Path) -> None:
