@@ -22,6 +22,7 @@ import markupsafe
 
 from bopreport.errors import EXIT_SIMULATION, BopReportError
 from bopreport.outputs import atomic_write_bytes
+from bopreport.report.svg_lean import lean_svg
 
 if TYPE_CHECKING:
     from bopreport.report.context import ReportContext
@@ -85,8 +86,12 @@ def _mime(data: bytes) -> str:
 
 
 def data_uri(data: bytes) -> str:
-    """``data:`` URI of SVG or PNG bytes (base64)."""
-    return f"data:{_mime(data)};base64,{base64.b64encode(data).decode('ascii')}"
+    """``data:`` URI of SVG or PNG bytes (base64); an SVG without the groups and
+    metadata WeasyPrint need not walk (:func:`~bopreport.report.svg_lean.lean_svg`)."""
+    mime = _mime(data)
+    if mime == "image/svg+xml":
+        data = lean_svg(data)
+    return f"data:{mime};base64,{base64.b64encode(data).decode('ascii')}"
 
 
 def render_html(context: ReportContext, figures: Mapping[str, bytes]) -> str:
