@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 from bopreport.constants import INCH, PSI
 from bopreport.outcome import MeasurementsResult, TraceOverlay
 from bopreport.report.measurements import TIMES, TRACES
-from bopreport.report.style import _LINES, _new_figure, _style
+from bopreport.report.style import _LINES, _new_figure, _style, measured_layout
 
 if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn, not with the package
     from matplotlib.figure import Figure
@@ -23,7 +23,7 @@ _MEASURED = "#7f7f7f"
 
 
 def _times_figure(m: MeasurementsResult) -> Figure:
-    fig = _new_figure(2.8)
+    fig = _new_figure(2.8, layout=None)
     ax = fig.add_subplot(1, 1, 1)
     for (colour, _), what in zip(_LINES, ("closing", "seal"), strict=False):
         pts = [
@@ -44,6 +44,7 @@ def _times_figure(m: MeasurementsResult) -> Figure:
     ax.set_xlabel("regulator set point [psi]")
     ax.set_ylabel("time from the command [s]")
     ax.legend(loc="upper right")
+    measured_layout(fig, [ax])
     return fig
 
 

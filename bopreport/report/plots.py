@@ -40,6 +40,7 @@ from bopreport.report.style import (
     _new_figure,
     _style,
     fixed_layout,
+    measured_layout,
 )
 from bopreport.report.uncertainty_plots import uncertainty_figures
 
@@ -348,7 +349,7 @@ def plot_closing_curve(
     """
     p_bar = np.asarray(curve.pressures, dtype=float) / BAR
     with _style():
-        fig = _new_figure(3.6)
+        fig = _new_figure(3.6, layout=None)
         ax = fig.subplots(1, 1)
         for i, (times, label, marker) in enumerate(
             ((curve.closing_times, "closing time", "o"), (curve.seal_times, "seal time", "s"))
@@ -429,6 +430,7 @@ def plot_closing_curve(
         )
         top.set_xlabel("regulator set point [psi]")
         _legend(ax, outside=False)
+        measured_layout(fig, [ax])
     return fig
 
 

@@ -104,3 +104,47 @@ def fixed_layout(fig: Figure, axes: Any) -> None:
         top=1.0 - FIXED_TOP_IN / height,
         hspace=FIXED_GAP_IN / (free / n) if n > 1 else 0.0,
     )
+
+
+PAD_IN = 3.0 / 72.0  # [in] around each panel's decorations (constrained layout's w_pad, h_pad)
+
+
+def measured_layout(fig: Figure, axes: Any) -> None:
+    """Place the panels of a one-column figure so that each one's decorations (tick
+    labels, axis labels, title, a secondary axis) just fit, measured once on the default
+    placement; what constrained layout gives these figures (issue 14: constrained
+    layout measures twice and solves for the grid, about half of such a figure's cost)."""
+    import matplotlib
+
+    width, height = fig.get_size_inches()
+    # measured at the resolution savefig lays the figure out at, as constrained layout
+    # was (hinted text is a few per cent wider or narrower at other resolutions)
+    screen_dpi = fig.dpi
+    fig.set_dpi(matplotlib.rcParams["savefig.dpi"])
+    renderer = fig.canvas.get_renderer()
+    over = []  # per panel: decorations past its left, right, bottom, top edge [in]
+    for ax in axes:
+        box = ax.get_window_extent(renderer)
+        tight = ax.get_tightbbox(renderer)
+        over.append(
+            (
+                (box.x0 - tight.x0) / fig.dpi,
+                (tight.x1 - box.x1) / fig.dpi,
+                (box.y0 - tight.y0) / fig.dpi,
+                (tight.y1 - box.y1) / fig.dpi,
+            )
+        )
+    fig.set_dpi(screen_dpi)
+    left = max(o[0] for o in over) + PAD_IN
+    right = max(o[1] for o in over) + PAD_IN
+    top, bottom = over[0][3] + PAD_IN, over[-1][2] + PAD_IN
+    n = len(axes)
+    gap = max((over[i][2] + over[i + 1][3] + 2 * PAD_IN for i in range(n - 1)), default=0.0)
+    free = height - top - bottom - (n - 1) * gap
+    fig.subplots_adjust(
+        left=left / width,
+        right=1.0 - right / width,
+        bottom=bottom / height,
+        top=1.0 - top / height,
+        hspace=gap / (free / n) if n > 1 else 0.0,
+    )

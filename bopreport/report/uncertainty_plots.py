@@ -9,7 +9,7 @@ import numpy as np
 
 from bopreport.outcome import ScenarioSpread, UncertaintyResult
 from bopreport.report.format import scenario_title
-from bopreport.report.style import _LINES, _new_figure, _style
+from bopreport.report.style import _LINES, _new_figure, _style, measured_layout
 from bopreport.report.uncertainty import SEAL_CDF, TORNADO
 
 if TYPE_CHECKING:
@@ -65,17 +65,19 @@ def plot_tornado(u: UncertaintyResult) -> Figure:
     """Seal time with each input at its low and high bound, one panel per scenario."""
     names = [i.parameter for i in u.inputs]
     with _style():
-        fig = _new_figure(0.9 + 0.32 * len(names) * len(u.scenarios) + 0.5 * len(u.scenarios))
+        height = 0.9 + 0.32 * len(names) * len(u.scenarios) + 0.5 * len(u.scenarios)
+        fig = _new_figure(height, layout=None)
         axes = fig.subplots(len(u.scenarios), 1, squeeze=False)[:, 0]
         for ax, s in zip(axes, u.scenarios, strict=True):
             _tornado_axis(ax, s, names)
+        measured_layout(fig, axes)
     return fig
 
 
 def plot_seal_cdf(u: UncertaintyResult) -> Figure:
     """Empirical CDF of the seal time per scenario, with every applicable limit."""
     with _style():
-        fig = _new_figure(3.2)
+        fig = _new_figure(3.2, layout=None)
         ax = fig.subplots(1, 1)
         lo, hi = math.inf, 0.0
         for i, s in enumerate(u.scenarios):
@@ -130,6 +132,7 @@ def plot_seal_cdf(u: UncertaintyResult) -> Figure:
         ax.set_xlabel("seal time [s]")
         ax.set_ylabel("fraction of samples sealed by then")
         ax.legend(loc="upper left")
+        measured_layout(fig, [ax])
     return fig
 
 
