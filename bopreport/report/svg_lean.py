@@ -8,6 +8,11 @@ place) and drops the ``<metadata>`` block (creator and format, never drawn). A g
 any other attribute (a style, a transform, a clip path) stays, so the drawing is the same;
 ids that anything refers to (clip paths, markers) sit on other elements and are kept. The
 SVG files in ``plots/`` stay matplotlib's own.
+
+Why regular expressions and not an XML parser: the input is matplotlib's own output
+(no entities, text escaped, no ``<g`` inside a text or its style block), only the group
+tags are touched, so every other byte stays as matplotlib wrote it (a parser would
+serialise the document anew); an unbalanced input is passed through unchanged.
 """
 
 from __future__ import annotations
