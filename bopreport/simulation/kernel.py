@@ -37,8 +37,11 @@ from bopreport.simulation.model import Model
     FC, FS, VS, SIG2, V_EPS, DRAG_AREA, MUD_RHO, MUD_MU, DRAG_LENGTH,
     SH_PEAK, SH_X, SH_RISE, SH_SEVER, K_STOP, C_STOP, STOP_DELTA, STROKE,
     B_V1, B_V0, B_P1, B_N, B_DVX, B_ATM, B_U0, B_H,
+    # the event margins' constants (solver._Run): the model's, then the solver's
+    T_OPEN, X_CLOSED, X_OPENED, X_SEVERED, F_STATIC, DZ_P, DZ_R,
+    V_STALL, Q_STALL, P_SEAL, SETTLE_TOL,
     NF,
-) = range(51)  # fmt: skip
+) = range(62)  # fmt: skip
 # Integer constants, by position in Ix.
 (
     CLOSING, STRIBECK, HAS_BANK, BANK_REAL, B_NINT, HAS_SHEAR,
@@ -47,6 +50,19 @@ from bopreport.simulation.model import Model
 ) = range(14)  # fmt: skip
 # Per line position (a, b, c, d): row of L.
 L_PRESENT, L_IQ, L_Z, L_ZI, L_KQF, L_KQS, L_DZ, L_NG, NL = range(9)
+# The event margins (solver._Run's event functions), by kind.
+REACH_CLOSED, REACH_OPENED, STALLED, SEALED, SETTLED, CONTACT, SEVERED = range(7)
+# The budget counters of rhs_counted, by position in S.
+S_CALLS, S_T_LAST, S_MAX_CALLS, S_SOFT_LIMIT, NS = range(5)
+
+
+class BudgetExceeded(Exception):
+    """rhs_counted: more right-hand sides than S[S_MAX_CALLS]."""
+
+
+class SoftLimitExceeded(Exception):
+    """rhs_counted: more right-hand sides than S[S_SOFT_LIMIT] (solver.FALLBACK_RHS)."""
+
 
 _compiled: dict[str, Any] = {}
 
@@ -61,8 +77,9 @@ def available() -> bool:
 
 
 def cached() -> bool:
-    """numba is installed and its disk cache holds the compiled rhs and jac for this
-    source and this CPU, so that the first use loads them (about 0.5 s) instead of
+    """numba is installed and its disk cache holds every compiled entry point (rhs, jac,
+    and the lean solve's rhs_counted, jac_counted, margin, event_step) for this source and
+    this CPU, so that the first use loads them (about 0.5 s) instead of
     compiling (15-90 s and 250 MB). Reads numba's cache index without compiling; any
     surprise in numba's internals counts as not cached."""
     try:
@@ -72,7 +89,7 @@ def cached() -> bool:
         return False
     try:
         magic = cpu_target.target_context.codegen().magic_tuple()
-        for fn in (rhs, jac):
+        for fn in (globals()[name] for name in ENTRY_POINTS):
             py_func = getattr(fn, "py_func", fn)  # a dispatcher once compiled
             index = FunctionCache(py_func)._cache_file._load_index()
             if not any(key[1] == magic for key in index):
@@ -113,6 +130,8 @@ def pack(model: Model) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, 
         V_EPS: m.v_eps, DRAG_AREA: m.drag_area, MUD_RHO: m.mud_rho, MUD_MU: m.mud_mu,
         DRAG_LENGTH: m.drag_length, K_STOP: m.k_stop, C_STOP: m.c_stop,
         STOP_DELTA: m.stop_delta, STROKE: m.S,
+        T_OPEN: m.t_valve_open, X_CLOSED: m.x_closed, X_OPENED: m.x_opened,
+        F_STATIC: m.F_static, DZ_P: m.dz_a + m.lb.dz, DZ_R: m.lc.dz + m.dz_d,
     }  # fmt: skip
     for k, v in vals.items():
         F[k] = v
@@ -120,6 +139,7 @@ def pack(model: Model) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, 
         Ix[HAS_SHEAR] = 1
         sh = m.shear
         F[SH_PEAK], F[SH_X], F[SH_RISE], F[SH_SEVER] = sh.peak, sh.x_contact, sh.rise, sh.sever
+        F[X_SEVERED] = sh.x_contact + sh.sever  # as solver._Run's severed event
     B = np.zeros((4, 1))
     if m.bank is not None:
         bk = m.bank
@@ -417,11 +437,18 @@ def chambers(s, F, Ix, Qt):
 
 def rhs(t, y, F, Ix, L, G, B):
     """Model.rhs"""
+    out = np.empty(Ix[N])
+    rhs_into(t, y, F, Ix, L, G, B, out)
+    return out
+
+
+def rhs_into(t, y, F, Ix, L, G, B, out):
+    """Model.rhs, written into out"""
     n = Ix[N]
     D = np.zeros((4, n))
     Qt = np.zeros(4)
     flows(t, y, F, Ix, L, G, B, D, Qt)
-    out = np.zeros(n)
+    out[:] = 0.0
     for k in range(4):
         if L[k, L_PRESENT] != 0.0:
             iQ = int(L[k, L_IQ])
@@ -443,16 +470,22 @@ def rhs(t, y, F, Ix, L, G, B):
     )
     out[0] = v
     out[1] = (Fp - Ff - Fd - Fsh - Fst) / F[MASS]
-    return out
 
 
 def jac(t, y, F, Ix, L, G, B):
     """Model.jac"""
     n = Ix[N]
+    J = np.empty((n, n))
+    return jac_into(t, y, F, Ix, L, G, B, J)
+
+
+def jac_into(t, y, F, Ix, L, G, B, J):
+    """Model.jac, written into J (and returned)"""
+    n = Ix[N]
     D = np.zeros((4, n))
     Qt = np.zeros(4)
     flows(t, y, F, Ix, L, G, B, D, Qt)
-    J = np.zeros((n, n))
+    J[:, :] = 0.0
     for k in range(4):
         if L[k, L_PRESENT] != 0.0:
             iQ = int(L[k, L_IQ])
@@ -503,19 +536,175 @@ def jac(t, y, F, Ix, L, G, B):
     return J
 
 
+# ------------------------------------------------------------------- the lean solve
+# The budget (solver._Counter) and the event margins (solver._Run's event functions) in
+# machine code: the same operations in the same order, and Python's min/max spelt out
+# (min(a, b) is b only if b < a), so that the margins, and hence the event roots, are
+# those of the reference bit for bit (tests/test_kernel_events.py).
+
+
+def rhs_counted(t, y, F, Ix, L, G, B, out, J, S):
+    """solver._Counter around rhs: count the call, check the budget, then evaluate into
+    out. (LSODA's callback gives the RHS and the Jacobian the same extra arguments.)"""
+    S[S_CALLS] += 1.0
+    S[S_T_LAST] = t
+    if S[S_CALLS] > S[S_MAX_CALLS]:
+        raise BudgetExceeded
+    if S[S_CALLS] > S[S_SOFT_LIMIT]:
+        raise SoftLimitExceeded
+    rhs_into(t, y, F, Ix, L, G, B, out)
+    return out
+
+
+def jac_counted(t, y, F, Ix, L, G, B, out, J, S):
+    """jac into J, with rhs_counted's arguments (not counted: solver._Counter neither)."""
+    return jac_into(t, y, F, Ix, L, G, B, J)
+
+
+def static_pressures(F, Ix, B, V):
+    """Model.static_pressures"""
+    p_src, _ = source(F, Ix, B, V)
+    return p_src - F[RHOG] * F[DZ_P], F[P_VENT] + F[RHOG] * F[DZ_R]
+
+
+def resist_force_static(x, F, Ix):
+    """Model.resist_force_static with ShearProfile.max_ahead"""
+    f = F[F_STATIC]
+    if Ix[HAS_SHEAR] == 1 and Ix[CLOSING] == 1 and x >= F[SH_X]:
+        xc, rise, sever, peak = F[SH_X], F[SH_RISE], F[SH_SEVER], F[SH_PEAK]
+        if x - xc >= sever:
+            f += 0.0
+        elif x - xc <= rise:
+            f += peak
+        else:  # ShearProfile.force
+            u = x - xc
+            if u <= 0.0 or u >= sever:
+                f += 0.0
+            elif u <= rise:
+                f += peak * smoothstep(u / rise)[0]
+            else:
+                f += peak * (1.0 - smoothstep((u - rise) / (sever - rise))[0])
+    return f
+
+
+def drive_force_bound(y, F, Ix, L, B):
+    """Model.drive_force_bound with Lines.surges"""
+    pPs, pRs = static_pressures(F, Ix, B, y[Ix[IVS]])
+    pP, pR = y[Ix[IP]], y[Ix[IR]]
+    pP = pPs if pPs > pP else pP
+    pR = pRs if pRs < pR else pR
+    if Ix[IPU] >= 0:
+        pP = y[Ix[IPU]] if y[Ix[IPU]] > pP else pP
+    if Ix[IPD] >= 0:
+        pR = y[Ix[IPD]] if y[Ix[IPD]] < pR else pR
+    surge_p = L[1, L_Z] * abs(y[int(L[1, L_IQ])])
+    if L[0, L_PRESENT] != 0.0:
+        surge_p += L[0, L_Z] * abs(y[int(L[0, L_IQ])])
+    surge_r = L[2, L_Z] * abs(y[int(L[2, L_IQ])])
+    if L[3, L_PRESENT] != 0.0:
+        surge_r += L[3, L_Z] * abs(y[int(L[3, L_IQ])])
+    pP += surge_p
+    pR -= surge_r
+    if Ix[CLOSING] == 1:
+        return pP * F[AC] - pR * F[AO] - F[P_WELL] * F[AR] + F[P_AMB] * F[AT]
+    return pP * F[AO] - pR * F[AC] + F[P_WELL] * F[AR] - F[P_AMB] * F[AT]
+
+
+def stall_margin(t, y, F, Ix, L, B):
+    """solver._Run._stall_margin"""
+    if t < F[T_OPEN]:
+        return -1.0
+    x = y[0]
+    if (Ix[CLOSING] == 1 and x >= F[X_CLOSED]) or (Ix[CLOSING] == 0 and x <= F[X_OPENED]):
+        return -1.0
+    mv = 1.0 - abs(y[1]) / F[V_STALL]
+    if mv <= 0.0:
+        return mv
+    f_need = resist_force_static(x, F, Ix)
+    f_drive = drive_force_bound(y, F, Ix, L, B)
+    mf = (f_need - f_drive) / (1.0 if f_need < 1.0 else f_need)
+    return mf if mf < mv else mv
+
+
+def seal_margin(y, F, Ix, B):
+    """solver._Run._seal_margin"""
+    held = static_pressures(F, Ix, B, y[Ix[IVS]])[0]
+    p_seal = F[P_SEAL]
+    m = y[0] - F[X_CLOSED]
+    b = y[Ix[IP]] - p_seal
+    c = held - p_seal
+    m = b if b < m else m
+    return c if c < m else m
+
+
+def settled_margin(y, F, Ix, L, B):
+    """solver._Run._settled_margin (its q_idx: the present lines' flows, in state order)"""
+    if y[0] < F[X_CLOSED]:
+        return -1.0
+    q, first = 0.0, True
+    for k in range(4):
+        if L[k, L_PRESENT] != 0.0:
+            a = abs(y[int(L[k, L_IQ])])
+            q = a if (first or a > q) else q
+            first = False
+    mq = 1.0 - q / F[Q_STALL]
+    pPs = static_pressures(F, Ix, B, y[Ix[IVS]])[0]
+    ap = abs(pPs)
+    mp = 1.0 - abs(y[Ix[IP]] - pPs) / (F[SETTLE_TOL] * (1.0e5 if ap < 1.0e5 else ap))
+    return mp if mp < mq else mq
+
+
+def margin(kind, t, y, F, Ix, L, B):
+    """The event function of this kind (REACH_CLOSED ... SEVERED) at (t, y)."""
+    if kind == REACH_CLOSED:
+        return y[0] - F[X_CLOSED]
+    if kind == REACH_OPENED:
+        return F[X_OPENED] - y[0]
+    if kind == STALLED:
+        return stall_margin(t, y, F, Ix, L, B)
+    if kind == SEALED:
+        return seal_margin(y, F, Ix, B)
+    if kind == SETTLED:
+        return settled_margin(y, F, Ix, L, B)
+    if kind == CONTACT:
+        return y[0] - F[SH_X]
+    return y[0] - F[X_SEVERED]
+
+
+def event_step(t, y, F, Ix, L, B, K, g):
+    """Every event's margin at (t, y) (kinds K[0], directions K[1]) into g, and the
+    bit mask of those whose sign changed from g's previous values in their direction
+    (stepper._active, i.e. solve_ivp's find_active_events)."""
+    mask = 0
+    for i in range(K.shape[1]):
+        b = margin(K[0, i], t, y, F, Ix, L, B)
+        a = g[i]
+        d = K[1, i]
+        up = a <= 0.0 and b >= 0.0
+        down = a >= 0.0 and b <= 0.0
+        if (d > 0 and up) or (d < 0 and down) or (d == 0 and (up or down)):
+            mask |= 1 << i
+        g[i] = b
+    return mask
+
+
 _ORDER = (
     "smoothstep", "colebrook", "bulk", "drag_force", "phi_Re", "line_loss", "line_flow",
-    "source", "flows", "forces", "chambers", "rhs", "jac",
+    "source", "flows", "forces", "chambers", "rhs_into", "rhs", "jac_into", "jac",
+    "rhs_counted", "jac_counted", "static_pressures", "resist_force_static", "drive_force_bound",
+    "stall_margin", "seal_margin", "settled_margin", "margin", "event_step",
 )  # fmt: skip
+# What Python calls (each has its own entry in numba's cache; its callees are linked in)
+ENTRY_POINTS = ("rhs", "jac", "rhs_counted", "jac_counted", "margin", "event_step")
 
 
 def _functions() -> dict[str, Any]:
-    """The compiled rhs and jac, built (or loaded from numba's disk cache) on first use."""
+    """The compiled entry points, built (or loaded from numba's disk cache) on first use."""
     if not _compiled:
         import numba
 
         g = globals()
         for name in _ORDER:  # callees first: each compiled caller sees compiled callees
             g[name] = numba.njit(cache=True, nogil=True)(g[name])
-        _compiled.update(rhs=g["rhs"], jac=g["jac"])
+        _compiled.update({name: g[name] for name in ENTRY_POINTS})
     return _compiled

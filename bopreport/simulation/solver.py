@@ -27,9 +27,9 @@ from scipy.integrate import solve_ivp
 
 from bopreport.errors import SimulationError
 from bopreport.parameters import Parameters
-from bopreport.simulation import credit, diagnostics, stepper
+from bopreport.simulation import credit, diagnostics, kernel_solve, stepper
 from bopreport.simulation.diagnostics import EVENT_TEXT, RunEnd
-from bopreport.simulation.kernel import compiled_functions
+from bopreport.simulation.kernel import BudgetExceeded, SoftLimitExceeded, compiled_functions
 from bopreport.simulation.model import Model
 from bopreport.simulation.requirement import seal_criterion
 from bopreport.simulation.results import Event, Result, ShearCredit, Termination, Times
@@ -167,38 +167,63 @@ def _integrate(
         raise SimulationError(f"time horizon must be positive, got {horizon}")
     atol = settings.atol_scale * model.scales()
     soft = FALLBACK_RHS if method != FALLBACK_METHOD else None
-    rhs, jac = _functions(model, kernel)
-    counter = _Counter(rhs, settings.max_rhs_evaluations, settings.max_wall_time, soft)
-    run = _Run(model, sc, counter, settings.rtol, atol, method, jac, lean)
+    compiled = _kernel_run(model, params, kernel)
+    rhs, jac = (model.rhs, model.jac) if compiled is None else (compiled.rhs, compiled.jac)
+    counter: _Counter | kernel_solve.LsodaBudget
+    if compiled is not None and method == "LSODA":
+        counter = kernel_solve.LsodaBudget(
+            compiled, settings.max_rhs_evaluations, settings.max_wall_time, soft
+        )
+    else:
+        counter = _Counter(rhs, settings.max_rhs_evaluations, settings.max_wall_time, soft)
+    run = _Run(model, sc, counter, settings.rtol, atol, method, jac, lean, compiled)
     try:
         try:
             run.integrate(horizon)
-        except _Fallback:
+        except (_Fallback, SoftLimitExceeded):
             spent = counter.n
             counter = _Counter(
                 rhs,
                 max(settings.max_rhs_evaluations - spent, 1),
                 settings.max_wall_time - (time.perf_counter() - wall0),
             )
-            run = _Run(model, sc, counter, settings.rtol, atol, FALLBACK_METHOD, jac, lean)
+            run = _Run(
+                model, sc, counter, settings.rtol, atol, FALLBACK_METHOD, jac, lean, compiled
+            )
             run.fallback = (method, spent)
             run.integrate(horizon)
-    except _BudgetExceeded as exc:
+    except (_BudgetExceeded, BudgetExceeded) as exc:
+        # the compiled counter raises without a text: its only reason is the call count
+        reason = str(exc) or f"more than {counter.max_calls} right-hand-side evaluations"
         raise SimulationError(
-            f"{sc.id}: simulation abandoned at t = {counter.t_last:.4g} s after {exc}"
+            f"{sc.id}: simulation abandoned at t = {counter.t_last:.4g} s after {reason}"
             f" ({counter.n} right-hand-side evaluations)"
         ) from None
     return run
 
 
-def _functions(model: Model, kernel: bool) -> tuple[Callable, Callable]:
-    """The right-hand side and Jacobian: the compiled kernel's when asked for and
-    available for this model, else the model's own (the Python reference)."""
-    if kernel:
-        compiled = compiled_functions(model)
-        if compiled is not None:
-            return compiled
-    return model.rhs, model.jac
+def _kernel_run(model: Model, params: Parameters, kernel: bool) -> kernel_solve.KernelRun | None:
+    """The model on the compiled kernel (its RHS, Jacobian and event margins) when asked
+    for and available for this model, else None: the Python reference runs."""
+    fns = compiled_functions(model) if kernel else None
+    if fns is None:
+        return None
+    seal = seal_criterion(model.params) if model.closing else None
+    v_stall, q_stall = _stall_limits(model)
+    return kernel_solve.KernelRun(
+        model,
+        fns,
+        seal_pressure=seal.pressure if seal else None,
+        v_stall=v_stall,
+        q_stall=q_stall,
+        settle_tolerance=SETTLED_PRESSURE_TOLERANCE,
+    )
+
+
+def _stall_limits(model: Model) -> tuple[float, float]:
+    """'At rest' for the stall and settled events: |v| [m/s] and |Q| [m^3/s] below these."""
+    v_stall = STALL_VELOCITY_FACTOR * model.v_eps
+    return v_stall, 2.0 * max(model.NAc, model.NAo) * v_stall
 
 
 class _Run:
@@ -208,14 +233,19 @@ class _Run:
         self,
         model: Model,
         scenario: Scenario,
-        fun: _Counter,
+        fun: _Counter | kernel_solve.LsodaBudget,
         rtol: float,
         atol: np.ndarray,
         method: str,
         jac: Callable | None = None,
         lean: bool = False,
+        compiled: kernel_solve.KernelRun | None = None,
     ):
         self.m = model
+        # the compiled kernel's event margins (bit for bit these methods' own), and its
+        # RHS handed to LSODA directly when fun is the compiled budget counter
+        self.compiled = compiled if lean else None
+        self.lsoda = fun if isinstance(fun, kernel_solve.LsodaBudget) else None
         self.jac = jac or model.jac
         self.lean = lean  # no settling tail (studies: only the event times are used)
         self.sc = scenario
@@ -242,8 +272,7 @@ class _Run:
         closing = model.closing
         self.iP = 2 if closing else 3
         self.q_idx = [i for i, nm in enumerate(model.state_names) if nm.startswith("Q_")]
-        self.v_stall = STALL_VELOCITY_FACTOR * model.v_eps
-        self.q_stall = 2.0 * max(model.NAc, model.NAo) * self.v_stall
+        self.v_stall, self.q_stall = _stall_limits(model)
 
     # ------------------------------------------------------------------ phases
     def _solve(
@@ -252,7 +281,15 @@ class _Run:
         scale = max(1.0, TAIL_RTOL / self.rtol) if tail else 1.0
         # issue 14: the lean solve steps with stepper.integrate (solve_ivp's loop, the
         # same steps and events bit for bit, without its per-step numpy bookkeeping)
-        ivp = stepper.integrate if self.lean else solve_ivp
+        kw = {}
+        if self.lean:
+            ivp: Callable = stepper.integrate
+            if self.compiled is not None and events:
+                kw["event_step"] = self.compiled.event_step(events)
+            if self.lsoda is not None:
+                kw["lsoda"] = self.lsoda
+        else:
+            ivp = solve_ivp
         try:
             sol = ivp(
                 self.fun,
@@ -266,6 +303,7 @@ class _Run:
                 # the lean solve keeps the interpolants only where the shear credit
                 # reads them (contact to severing); event roots need none kept
                 dense_output=not self.lean or self.m.shear is not None,
+                **kw,
             )
         except _BudgetExceeded:
             raise
@@ -298,30 +336,31 @@ class _Run:
         """Events of the travel (and, closing, the seal) phase, with their names."""
         m = self.m
         closing = m.closing
-        if closing:
-            reach = _event(lambda t, y: y[0] - m.x_closed, False, 1.0)
-        else:
-            reach = _event(lambda t, y: m.x_opened - y[0], True, 1.0)
-        evs = [reach, _event(self._stall_margin, True, 1.0)]
         names = ["closed" if closing else "opened", "stalled"]
         if closing:
-            evs += [
-                _event(self._seal_margin, True, 1.0),
-                _event(self._settled_margin, True, 1.0),
-            ]
             names += ["sealed", "settled"]
         if m.shear is not None:
-            xc = m.shear.x_contact
-            xs = xc + m.shear.sever
             # contact is terminal: the integration restarts there with a small first
             # step, so that a slow ram's long steps cannot stride over the pipe's
             # force profile (50 mm of stroke) without seeing it
-            evs += [
-                _event(lambda t, y: y[0] - xc, True, 1.0),
-                _event(lambda t, y: y[0] - xs, False, 1.0),
-            ]
             names += ["contact", "severed"]
-        return evs, names
+        terminal = {"closed": False, "opened": True, "severed": False}
+        if self.compiled is not None:  # the same functions, compiled (kernel_solve)
+            make = self.compiled.event
+            return [make(nm, terminal.get(nm, True), 1.0) for nm in names], names
+        funs = {
+            "closed": lambda t, y: y[0] - m.x_closed,
+            "opened": lambda t, y: m.x_opened - y[0],
+            "stalled": self._stall_margin,
+            "sealed": self._seal_margin,
+            "settled": self._settled_margin,
+        }
+        if m.shear is not None:
+            xc = m.shear.x_contact
+            xs = xc + m.shear.sever
+            funs["contact"] = lambda t, y: y[0] - xc
+            funs["severed"] = lambda t, y: y[0] - xs
+        return [_event(funs[nm], terminal.get(nm, True), 1.0) for nm in names], names
 
     def integrate(self, horizon: float) -> None:
         m = self.m

@@ -72,18 +72,34 @@ def integrate(
     atol: np.ndarray,
     events: Sequence[Callable] | None,
     dense_output: bool,
+    event_step: Callable[[float, np.ndarray, np.ndarray], int] | None = None,
+    lsoda: Any = None,
 ) -> Solution:
     """``solve_ivp(fun, t_span, y0, method, events=events, dense_output=dense_output,
-    jac=jac, rtol=rtol, atol=atol)``, the same steps, events and end state."""
+    jac=jac, rtol=rtol, atol=atol)``, the same steps, events and end state.
+
+    On the compiled kernel (kernel_solve): ``event_step(t, y, g)`` evaluates every
+    event into the array g and returns the bit mask of the active ones (one call a step
+    instead of the event functions and the sign test); ``lsoda`` (a LsodaBudget, with
+    method LSODA) gives the solver the compiled RHS and Jacobian directly and checks
+    the wall clock once a step.
+    """
     t0, tf = map(float, t_span)
     solver = _METHODS[method](fun, t0, y0, tf, vectorized=False, jac=jac, rtol=rtol, atol=atol)
+    if lsoda is not None:
+        lsoda.install(solver)
+        nfev0 = lsoda.n
     ts: list[float] = [t0]
     y_last: Any = y0
     interpolants: list[Any] = []
     evs, max_events, direction = prepare_events(events) if events else ((), None, np.zeros(0))
     dirs = direction.tolist()
     event_count = np.zeros(len(evs))
-    g = [event(t0, y0) for event in evs]
+    if event_step is not None:
+        g: Any = np.zeros(len(evs))
+        event_step(t0, y0, g)
+    else:
+        g = [event(t0, y0) for event in evs]
     t_events: list[list[float]] = [[] for _ in evs]
     status = None
     message = ""
@@ -94,13 +110,20 @@ def integrate(
         elif solver.status == "failed":
             status = -1
             break
+        if lsoda is not None:
+            lsoda.check_clock()
         t_old, t, y = solver.t_old, solver.t, solver.y
         sol = solver.dense_output() if dense_output else None
         if dense_output:
             interpolants.append(sol)
         if evs:
-            g_new = [event(t, y) for event in evs]
-            found = _active(g, g_new, dirs)
+            if event_step is not None:
+                mask = event_step(t, y, g)
+                found = [i for i in range(len(evs)) if mask >> i & 1] if mask else []
+                g_new = g
+            else:
+                g_new = [event(t, y) for event in evs]
+                found = _active(g, g_new, dirs)
             if found:
                 active = np.asarray(found, dtype=np.intp)
                 if sol is None:
@@ -132,7 +155,7 @@ def integrate(
         t_events=[np.asarray(te) for te in t_events],
         status=status,
         message=_MESSAGES.get(status, message),
-        nfev=solver.nfev,
+        nfev=solver.nfev if lsoda is None else lsoda.n - nfev0,
         njev=solver.njev,
         nlu=solver.nlu,
     )
