@@ -31,7 +31,7 @@ from bopreport.simulation import credit, diagnostics, kernel_solve, stepper
 from bopreport.simulation.diagnostics import EVENT_TEXT, RunEnd
 from bopreport.simulation.kernel import BudgetExceeded, SoftLimitExceeded, compiled_functions
 from bopreport.simulation.model import Model
-from bopreport.simulation.requirement import seal_criterion
+from bopreport.simulation.requirement import SealCriterion, seal_criterion
 from bopreport.simulation.results import Event, Result, ShearCredit, Termination, Times
 from bopreport.simulation.scenarios import SCENARIO_1, Scenario, get_scenario
 from bopreport.simulation.segmented import SegmentedModel
@@ -167,7 +167,9 @@ def _integrate(
         raise SimulationError(f"time horizon must be positive, got {horizon}")
     atol = settings.atol_scale * model.scales()
     soft = FALLBACK_RHS if method != FALLBACK_METHOD else None
-    compiled = _kernel_run(model, params, kernel)
+    # a fixed close-chamber pressure (issue 11.1), never one that follows the supply
+    seal = seal_criterion(model.params) if model.closing else None
+    compiled = _kernel_run(model, seal, kernel)
     rhs, jac = (model.rhs, model.jac) if compiled is None else (compiled.rhs, compiled.jac)
     counter: _Counter | kernel_solve.LsodaBudget
     if compiled is not None and method == "LSODA":
@@ -176,7 +178,7 @@ def _integrate(
         )
     else:
         counter = _Counter(rhs, settings.max_rhs_evaluations, settings.max_wall_time, soft)
-    run = _Run(model, sc, counter, settings.rtol, atol, method, jac, lean, compiled)
+    run = _Run(model, sc, counter, settings.rtol, atol, method, jac, lean, compiled, seal)
     try:
         try:
             run.integrate(horizon)
@@ -188,7 +190,7 @@ def _integrate(
                 settings.max_wall_time - (time.perf_counter() - wall0),
             )
             run = _Run(
-                model, sc, counter, settings.rtol, atol, FALLBACK_METHOD, jac, lean, compiled
+                model, sc, counter, settings.rtol, atol, FALLBACK_METHOD, jac, lean, compiled, seal
             )
             run.fallback = (method, spent)
             run.integrate(horizon)
@@ -202,13 +204,14 @@ def _integrate(
     return run
 
 
-def _kernel_run(model: Model, params: Parameters, kernel: bool) -> kernel_solve.KernelRun | None:
+def _kernel_run(
+    model: Model, seal: SealCriterion | None, kernel: bool
+) -> kernel_solve.KernelRun | None:
     """The model on the compiled kernel (its RHS, Jacobian and event margins) when asked
     for and available for this model, else None: the Python reference runs."""
     fns = compiled_functions(model) if kernel else None
     if fns is None:
         return None
-    seal = seal_criterion(model.params) if model.closing else None
     v_stall, q_stall = _stall_limits(model)
     return kernel_solve.KernelRun(
         model,
@@ -240,6 +243,7 @@ class _Run:
         jac: Callable | None = None,
         lean: bool = False,
         compiled: kernel_solve.KernelRun | None = None,
+        seal: SealCriterion | None = None,
     ):
         self.m = model
         # the compiled kernel's event margins (bit for bit these methods' own), and its
@@ -262,7 +266,10 @@ class _Run:
         self.closing_time: float | None = None
         self.seal_time: float | None = None
         # a fixed close-chamber pressure (issue 11.1), never one that follows the supply
-        self.seal = seal_criterion(model.params) if model.closing else None
+        # (_integrate passes it: a closing's is never None)
+        if seal is None and model.closing:
+            seal = seal_criterion(model.params)
+        self.seal = seal
         self.seal_pressure = self.seal.pressure if self.seal else None
         self.stalled_at: float | None = None
         self.settled_at: float | None = None

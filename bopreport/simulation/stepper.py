@@ -16,6 +16,7 @@ credit, the interpolants.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -61,6 +62,55 @@ def _active(g: Sequence[float], g_new: Sequence[float], direction: Sequence[floa
     ]
 
 
+def _lsoda_step(solver: LSODA, check_clock: Callable[[], None]) -> Callable[[], str | None]:
+    """``solver.step`` for scipy's LSODA in one Python frame: ``OdeSolver.step``,
+    ``LSODA._step_impl`` and ``ode``'s ``lsoda.run`` inlined, i.e. the same call of the
+    C routine with the same arguments and the same attributes set after it (pinned by
+    tests/test_fast_solve.py, bit for bit). The first step, a step at the end and a
+    failed call go through scipy's own code. ``check_clock`` after each step."""
+    ode = solver._lsoda_solver
+    integ = ode._integrator
+    runner, call_args = integ.runner, integ.call_args
+    rtol, atol, _, _, rwork, iwork, jt = call_args
+    f, jac, f_params, jac_params = ode.f, ode.jac, ode.f_params, ode.jac_params
+    sd, si = integ.state_doubles, integ.state_ints
+    t_bound, direction, n = solver.t_bound, solver.direction, solver.n
+
+    def step() -> str | None:
+        if not integ.initialized or solver.status != "running" or solver.t == t_bound or not n:
+            message = solver.step()
+            check_clock()
+            return message
+        integ.check_handle()
+        t = solver.t
+        y1, t1, istate = runner(
+            f, ode._y, ode.t, t_bound, rtol, atol, 5, call_args[3], rwork, iwork,
+            jac, jt, f_params, 1, jac_params, sd, si,
+        )  # fmt: skip
+        integ.istate = istate
+        if istate < 0:  # as lsoda.run and LSODA._step_impl report it
+            msg = integ.messages.get(istate, f"Unexpected istate={istate:d}")
+            warnings.warn(f"lsoda: {msg}", stacklevel=2)
+            integ.success = 0
+            ode._y, ode.t = y1, t1
+            solver.status = "failed"
+            return "Unexpected istate in LSODA."
+        call_args[3] = 2
+        integ.istate = 2
+        integ.success = 1
+        ode._y, ode.t = y1, t1
+        solver.t = t1
+        solver.y = y1.copy()
+        solver.njev = solver.nlu = iwork[12]
+        solver.t_old = t
+        if direction * (t1 - t_bound) >= 0:
+            solver.status = "finished"
+        check_clock()
+        return None
+
+    return step
+
+
 def integrate(
     fun: Callable,
     t_span: tuple[float, float],
@@ -86,9 +136,11 @@ def integrate(
     """
     t0, tf = map(float, t_span)
     solver = _METHODS[method](fun, t0, y0, tf, vectorized=False, jac=jac, rtol=rtol, atol=atol)
+    step = solver.step
     if lsoda is not None:
         lsoda.install(solver)
         nfev0 = lsoda.n
+        step = _lsoda_step(solver, lsoda.check_clock)
     ts: list[float] = [t0]
     y_last: Any = y0
     interpolants: list[Any] = []
@@ -104,14 +156,12 @@ def integrate(
     status = None
     message = ""
     while status is None:
-        message = solver.step()
+        message = step()
         if solver.status == "finished":
             status = 0
         elif solver.status == "failed":
             status = -1
             break
-        if lsoda is not None:
-            lsoda.check_clock()
         t_old, t, y = solver.t_old, solver.t, solver.y
         sol = solver.dense_output() if dense_output else None
         if dense_output:
