@@ -76,12 +76,14 @@ def _lsoda_step(solver: LSODA, check_clock: Callable[[], None]) -> Callable[[], 
     sd, si = integ.state_doubles, integ.state_ints
     t_bound, direction, n = solver.t_bound, solver.direction, solver.n
 
+    started = []
+
     def step() -> str | None:
-        if not integ.initialized or solver.status != "running" or solver.t == t_bound or not n:
+        if not started or solver.status != "running" or solver.t == t_bound or not n:
+            started.append(True)
             message = solver.step()
             check_clock()
             return message
-        integ.check_handle()
         t = solver.t
         y1, t1, istate = runner(
             f, ode._y, ode.t, t_bound, rtol, atol, 5, call_args[3], rwork, iwork,
