@@ -312,7 +312,14 @@ def source(F, Ix, B, Vd):
         dpa = -F[B_N] * pa / V
     else:
         u = math.log(V)
-        i = int((u - F[B_U0]) / F[B_H])
+        k = (u - F[B_U0]) / F[B_H]
+        # Python's int() and math.exp raise where machine code would go on with garbage
+        # (a NaN or runaway state): raise as BankCurve does, so both runs restart alike
+        if k != k:
+            raise ValueError("cannot convert float NaN to integer")
+        if math.isinf(k):
+            raise OverflowError("cannot convert float infinity to integer")
+        i = int(k)
         nint = Ix[B_NINT]
         i = 0 if i < 0 else (nint - 1 if i >= nint else i)
         s = u - (F[B_U0] + i * F[B_H])
@@ -320,6 +327,8 @@ def source(F, Ix, B, Vd):
         lnp = ((c3 * s + c2) * s + c1) * s + c0
         dlnp = (3.0 * c3 * s + 2.0 * c2) * s + c1
         pa = math.exp(lnp)
+        if math.isinf(pa) and not math.isinf(lnp):
+            raise OverflowError("math range error")
         dpa = pa * dlnp / V
     pb = pa - F[B_ATM]
     dpb = dpa

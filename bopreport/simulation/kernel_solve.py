@@ -39,6 +39,18 @@ KINDS = {
 }
 
 
+def _entry(fn: Any, args: tuple) -> Callable:
+    """The machine-code entry of the compiled ``fn`` for these arguments' types
+    (compiled, or loaded from numba's cache, if need be). Calling it skips the
+    dispatcher's type resolution, about 0.5 us a call; the arrays passed later must
+    have these types, which holds here: every array is this module's own, and y is
+    float64, 1-d, contiguous (scipy's state and LSODA's callback both give that)."""
+    import numba
+
+    entry = fn.compile(tuple(numba.typeof(a) for a in args))
+    return entry if callable(entry) else fn
+
+
 class KernelRun:
     """One model on the compiled kernel: its packed arrays, with the event constants of
     ``solver._Run`` (the seal pressure, the stall velocity and flow, the settled
@@ -62,13 +74,16 @@ class KernelRun:
         F[kernel.SETTLE_TOL] = settle_tolerance
         self.arrays = (F, Ix, L, G, B)
         self.n = model.n
+        y, K, g = model.y0.astype(float), np.zeros((2, 1), dtype=np.int64), np.zeros(1)
+        self._margin = _entry(fns["margin"], (0, 0.0, y, F, Ix, L, B))
+        self._event_step = _entry(fns["event_step"], (0.0, y, F, Ix, L, B, K, g))
         self._fns = fns
         self.rhs, self.jac = functions  # kernel.compiled_functions(model)
 
     def event(self, name: str, terminal: bool, direction: float) -> Callable:
         """The event function ``name`` (solver._Run's), compiled, for solve_ivp."""
         F, Ix, L, _, B = self.arrays
-        fn, kind = self._fns["margin"], KINDS[name]
+        fn, kind = self._margin, KINDS[name]
 
         def event(t: float, y: np.ndarray) -> float:
             return fn(kind, t, y, F, Ix, L, B)
@@ -86,7 +101,7 @@ class KernelRun:
             [[ev.kind for ev in events], [int(np.sign(ev.direction)) for ev in events]],
             dtype=np.int64,
         )
-        fn = self._fns["event_step"]
+        fn = self._event_step
         return lambda t, y, g: fn(t, y, F, Ix, L, B, K, g)
 
 
@@ -103,6 +118,10 @@ class LsodaBudget:
         self.S[kernel.S_SOFT_LIMIT] = np.inf if soft_limit is None else soft_limit
         self._out = np.zeros(run.n)
         self._J = np.zeros((run.n, run.n))
+        self._args = (*run.arrays, self._out, self._J, self.S)
+        y = np.zeros(run.n)
+        self._rhs = _entry(run._fns["rhs_counted"], (0.0, y, *self._args))
+        self._jac = _entry(run._fns["jac_counted"], (0.0, y, *self._args))
 
     @property
     def n(self) -> int:
@@ -117,21 +136,17 @@ class LsodaBudget:
         keep the values they are given)."""
         F, Ix, L, G, B = self.run.arrays
         out = np.empty(self.run.n)
-        return self._fns()["rhs_counted"](t, y, F, Ix, L, G, B, out, self._J, self.S)
-
-    def _fns(self) -> dict[str, Any]:
-        return self.run._fns
+        return self._rhs(t, y, F, Ix, L, G, B, out, self._J, self.S)
 
     def install(self, solver: Any) -> None:
         """Give an LSODA solver the compiled RHS (counted) and Jacobian directly, with
         their arrays as the callback's extra arguments. LSODA's C wrapper copies what
         they return, so one output array each serves every call."""
         ode = solver._lsoda_solver
-        args = (*self.run.arrays, self._out, self._J, self.S)
         # the C wrapper passes f_params to both (scipy 1.17); jac_params the same, in
         # case another version passes those
-        ode.f, ode.jac = self._fns()["rhs_counted"], self._fns()["jac_counted"]
-        ode.f_params = ode.jac_params = args
+        ode.f, ode.jac = self._rhs, self._jac
+        ode.f_params = ode.jac_params = self._args
 
     def check_clock(self) -> None:
         """The wall-time budget, once a step (``_Counter`` reads it every 64 calls)."""
