@@ -299,3 +299,21 @@ def test_cached_checks_every_entry_point_python_calls() -> None:
     # cache for cached() to say so (else a half-cached kernel would count as cached)
     called = {"rhs", "jac", "rhs_counted", "jac_counted", "margin", "event_step"}
     assert called <= set(kernel.ENTRY_POINTS)
+
+
+def test_a_half_cached_kernel_is_not_cached(monkeypatch) -> None:
+    # cached() reads each entry point's cache index; one missing entry is "not cached"
+    simulate_times(thesis_case(), kernel=True)
+    assert kernel.cached()
+    from numba.core import caching
+
+    real = caching.FunctionCache
+
+    class OneMissing(real):
+        def __init__(self, py_func):
+            super().__init__(py_func)
+            if py_func.__name__ == "event_step":
+                self._cache_file._load_index = dict  # an empty index
+
+    monkeypatch.setattr(caching, "FunctionCache", OneMissing)
+    assert not kernel.cached()

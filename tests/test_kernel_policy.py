@@ -36,10 +36,8 @@ INPUT = UncertainInput(
 
 def test_cache_check_is_true_once_compiled() -> None:
     pytest.importorskip("numba")
-    model = kernel.Model(thesis_case(), "scenario_1")
-    rhs, jac = kernel.compiled_functions(model)
-    rhs(0.0, model.y0)  # each compiled (or loaded): numba's index now holds both
-    jac(0.0, model.y0)
+    # one kernel solve compiles (or loads) every entry point: numba's index holds them
+    solver.simulate_times(thesis_case(), "scenario_1", kernel=True)
     assert kernel.cached()
 
 

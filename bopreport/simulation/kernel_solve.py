@@ -77,6 +77,14 @@ class KernelRun:
         y, K, g = model.y0.astype(float), np.zeros((2, 1), dtype=np.int64), np.zeros(1)
         self._margin = _entry(fns["margin"], (0, 0.0, y, F, Ix, L, B))
         self._event_step = _entry(fns["event_step"], (0.0, y, F, Ix, L, B, K, g))
+        # every entry point now (LsodaBudget's two too), so that a worker that compiled
+        # the kernel leaves all of them in numba's cache and kernel.cached() says so;
+        # rhs and jac serve a restart with Radau
+        for name in ("rhs", "jac"):
+            _entry(fns[name], (0.0, y, F, Ix, L, G, B))
+        out, J, S = np.zeros(model.n), np.zeros((model.n, model.n)), np.zeros(kernel.NS)
+        for name in ("rhs_counted", "jac_counted"):
+            _entry(fns[name], (0.0, y, F, Ix, L, G, B, out, J, S))
         self._fns = fns
         self.rhs, self.jac = functions  # kernel.compiled_functions(model)
 
