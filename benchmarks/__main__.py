@@ -51,6 +51,17 @@ WORKBOOK = ROOT / "input_sheets" / "thesis_case.xlsx"
 GOALS = {"build": 4.0, "solve": 0.010, "study": 10.0, "search": 0.3}  # [s], issue 14
 
 
+_FIRST_KERNEL_SOLVE = """
+import sys, time
+from bopreport.simulation.solver import simulate_times
+from bopreport.workbook.validate import load_parameters
+params = load_parameters(sys.argv[1]).parameters
+t0 = time.perf_counter()
+simulate_times(params, kernel=True)
+print(time.perf_counter() - t0)
+"""
+
+
 def median_of(fn: Callable[[], object], repeat: int, clock=time.perf_counter) -> float:
     times = []
     for _ in range(repeat):
@@ -102,7 +113,8 @@ def build_once() -> tuple[float, float]:
 def line(name: str, seconds: float, naive: float, goal: float | None, extra: str = "") -> None:
     verdict = "" if goal is None else ("  goal met" if seconds <= goal else "  goal NOT met")
     goal_text = "" if goal is None else f" (goal {goal:g} s)"
-    print(f"  {name:44s} {seconds:9.3f} s = {seconds / naive:7.1f} x naive{goal_text}{verdict}")
+    ratio = f"{seconds / naive:7.1f}" if seconds >= naive else f"{seconds / naive:7.2f}"
+    print(f"  {name:44s} {seconds:9.4f} s = {ratio} x naive{goal_text}{verdict}")
     if extra:
         print(f"  {'':44s} {extra}")
 
@@ -145,13 +157,18 @@ def main() -> None:
             lambda: simulate_times(params, t_end=t_end, kernel=True), r, time.process_time
         )
         line("one solve: lean, compiled kernel", fast, naive, GOALS["solve"])
+        # the first kernel solve in a new process loads every entry point from numba's
+        # cache (compiles them, 60-120 s, when the cache is cold)
         t0 = time.perf_counter()
-        subprocess.run(
-            [sys.executable, "-c", "from bopreport.simulation import kernel; kernel._functions()"],
+        out = subprocess.run(
+            [sys.executable, "-c", _FIRST_KERNEL_SOLVE, str(WORKBOOK)],
             check=True,
+            capture_output=True,
+            text=True,
         )
         print(f"  {'kernel load in a new process (cached)':44s} "
-              f"{time.perf_counter() - t0:9.3f} s (with the interpreter start)")  # fmt: skip
+              f"{float(out.stdout):9.3f} s (first kernel solve; "
+              f"{time.perf_counter() - t0:.1f} s with the interpreter start)")  # fmt: skip
 
     study = dataclasses.replace(params.study, samples=args.samples)
     walls, cpus = [], []
