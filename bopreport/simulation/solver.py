@@ -149,7 +149,6 @@ def _integrate(
     params: Parameters, scenario: str | Scenario, t_end: float | None, lean: bool, kernel: bool
 ) -> _Run:
     """Build the model and integrate it (restarting with Radau when the method crawls)."""
-    wall0 = time.perf_counter()
     sc = get_scenario(scenario)
     if sc.drill_pipe and not params.drill_pipe.present:
         raise SimulationError(f"{sc.id} simulates shearing a drill pipe, but none is defined")
@@ -170,6 +169,7 @@ def _integrate(
     # a fixed close-chamber pressure (issue 11.1), never one that follows the supply
     seal = seal_criterion(model.params) if model.closing else None
     compiled = _kernel_run(model, seal, kernel)
+    wall0 = time.perf_counter()  # the budgets start after the kernel's first compile
     rhs, jac = (model.rhs, model.jac) if compiled is None else (compiled.rhs, compiled.jac)
     counter: _Counter | kernel_solve.LsodaBudget
     if compiled is not None and method == "LSODA":
