@@ -16,6 +16,7 @@ credit, the interpolants.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -61,6 +62,57 @@ def _active(g: Sequence[float], g_new: Sequence[float], direction: Sequence[floa
     ]
 
 
+def _lsoda_step(solver: LSODA, check_clock: Callable[[], None]) -> Callable[[], str | None]:
+    """``solver.step`` for scipy's LSODA in one Python frame: ``OdeSolver.step``,
+    ``LSODA._step_impl`` and ``ode``'s ``lsoda.run`` inlined, i.e. the same call of the
+    C routine with the same arguments and the same attributes set after it (pinned by
+    tests/test_fast_solve.py, bit for bit). The first step, a step at the end and a
+    failed call go through scipy's own code. ``check_clock`` after each step."""
+    ode = solver._lsoda_solver
+    integ = ode._integrator
+    runner, call_args = integ.runner, integ.call_args
+    rtol, atol, _, _, rwork, iwork, jt = call_args
+    f, jac, f_params, jac_params = ode.f, ode.jac, ode.f_params, ode.jac_params
+    sd, si = integ.state_doubles, integ.state_ints
+    t_bound, direction, n = solver.t_bound, solver.direction, solver.n
+
+    started = []
+
+    def step() -> str | None:
+        if not started or solver.status != "running" or solver.t == t_bound or not n:
+            started.append(True)
+            message = solver.step()
+            check_clock()
+            return message
+        t = solver.t
+        y1, t1, istate = runner(
+            f, ode._y, ode.t, t_bound, rtol, atol, 5, call_args[3], rwork, iwork,
+            jac, jt, f_params, 1, jac_params, sd, si,
+        )  # fmt: skip
+        integ.istate = istate
+        if istate < 0:  # as lsoda.run and LSODA._step_impl report it
+            msg = integ.messages.get(istate, f"Unexpected istate={istate:d}")
+            warnings.warn(f"lsoda: {msg}", stacklevel=2)
+            integ.success = 0
+            ode._y, ode.t = y1, t1
+            solver.status = "failed"
+            return "Unexpected istate in LSODA."
+        call_args[3] = 2
+        integ.istate = 2
+        integ.success = 1
+        ode._y, ode.t = y1, t1
+        solver.t = t1
+        solver.y = y1.copy()
+        solver.njev = solver.nlu = iwork[12]
+        solver.t_old = t
+        if direction * (t1 - t_bound) >= 0:
+            solver.status = "finished"
+        check_clock()
+        return None
+
+    return step
+
+
 def integrate(
     fun: Callable,
     t_span: tuple[float, float],
@@ -72,23 +124,41 @@ def integrate(
     atol: np.ndarray,
     events: Sequence[Callable] | None,
     dense_output: bool,
+    event_step: Callable[[float, np.ndarray, np.ndarray], int] | None = None,
+    lsoda: Any = None,
 ) -> Solution:
     """``solve_ivp(fun, t_span, y0, method, events=events, dense_output=dense_output,
-    jac=jac, rtol=rtol, atol=atol)``, the same steps, events and end state."""
+    jac=jac, rtol=rtol, atol=atol)``, the same steps, events and end state.
+
+    On the compiled kernel (kernel_solve): ``event_step(t, y, g)`` evaluates every
+    event into the array g and returns the bit mask of the active ones (one call a step
+    instead of the event functions and the sign test); ``lsoda`` (a LsodaBudget, with
+    method LSODA) gives the solver the compiled RHS and Jacobian directly and checks
+    the wall clock once a step.
+    """
     t0, tf = map(float, t_span)
     solver = _METHODS[method](fun, t0, y0, tf, vectorized=False, jac=jac, rtol=rtol, atol=atol)
+    step = solver.step
+    if lsoda is not None:
+        lsoda.install(solver)
+        nfev0 = lsoda.n
+        step = _lsoda_step(solver, lsoda.check_clock)
     ts: list[float] = [t0]
     y_last: Any = y0
     interpolants: list[Any] = []
     evs, max_events, direction = prepare_events(events) if events else ((), None, np.zeros(0))
     dirs = direction.tolist()
     event_count = np.zeros(len(evs))
-    g = [event(t0, y0) for event in evs]
+    if event_step is not None:
+        g: Any = np.zeros(len(evs))
+        event_step(t0, y0, g)
+    else:
+        g = [event(t0, y0) for event in evs]
     t_events: list[list[float]] = [[] for _ in evs]
     status = None
     message = ""
     while status is None:
-        message = solver.step()
+        message = step()
         if solver.status == "finished":
             status = 0
         elif solver.status == "failed":
@@ -99,8 +169,13 @@ def integrate(
         if dense_output:
             interpolants.append(sol)
         if evs:
-            g_new = [event(t, y) for event in evs]
-            found = _active(g, g_new, dirs)
+            if event_step is not None:
+                mask = event_step(t, y, g)
+                found = [i for i in range(len(evs)) if mask >> i & 1] if mask else []
+                g_new = g
+            else:
+                g_new = [event(t, y) for event in evs]
+                found = _active(g, g_new, dirs)
             if found:
                 active = np.asarray(found, dtype=np.intp)
                 if sol is None:
@@ -132,7 +207,7 @@ def integrate(
         t_events=[np.asarray(te) for te in t_events],
         status=status,
         message=_MESSAGES.get(status, message),
-        nfev=solver.nfev,
+        nfev=solver.nfev if lsoda is None else lsoda.n - nfev0,
         njev=solver.njev,
         nlu=solver.nlu,
     )
