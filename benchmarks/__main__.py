@@ -3,7 +3,9 @@
 Run: ``.venv/bin/python -m benchmarks [--repeat 3] [--samples 1000] [--jobs 2]``
 
 1. ``bopreport build input_sheets/thesis_case.xlsx``: wall and CPU seconds of the
-   command (its pool workers included), cold: a new process, a new output folder.
+   command (its pool workers included), cold: a new process, a new output folder;
+   then where a build's CPU goes, by stage, in one new process without the pool
+   (``benchmarks.build_stages``), which says what limits the figure.
 2. One scenario solve (thesis case, scenario 1, LSODA rtol 1e-4): the full
    ``simulate()`` (Python reference, output series), the studies' lean
    ``simulate_times()``, and the lean solve on the compiled kernel.
@@ -23,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import os
 import platform
 import resource
@@ -119,6 +122,22 @@ def line(name: str, seconds: float, naive: float, goal: float | None, extra: str
         print(f"  {'':44s} {extra}")
 
 
+def print_build_stages() -> None:
+    """What limits the build: its CPU by stage in one new process (benchmarks.build_stages)."""
+    out = subprocess.run(
+        [sys.executable, "-m", "benchmarks.build_stages", "--json"],
+        check=True,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    spent = json.loads(out.stdout.strip().splitlines()[-1])
+    total = sum(spent.values())
+    print(f"  where a build's CPU goes (one process, no pool: {total:.1f} s CPU):")
+    for stage, seconds in spent.items():
+        print(f"  {'':4s}{stage:40s} {seconds:9.2f} s  {100 * seconds / total:5.1f} %")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
@@ -147,6 +166,11 @@ def main() -> None:
         cpu = statistics.median(b[1] for b in builds)
         line("build thesis_case (CPU, with workers)", cpu, naive, GOALS["build"])
         line("build thesis_case (wall)", wall, naive, None)
+        print_build_stages()
+        # the load can change in the minutes the builds take: the solves' ratios use a
+        # yardstick measured again just before them
+        naive = median_of(lambda: naive_solve(params, t_end), r, time.process_time)
+        print(f"naive solve_ivp again, before the solves: median {naive * 1e3:.1f} ms CPU")
 
     full = median_of(lambda: simulate(params, t_end=t_end), r, time.process_time)
     lean = median_of(lambda: simulate_times(params, t_end=t_end), r, time.process_time)

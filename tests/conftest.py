@@ -30,6 +30,8 @@ SHARED_WORKER = {
     # it in process, then test_uncertainty's 5000-sample study (two pool processes, each
     # of which would compile it again) loads it. Collection order puts test_kernel first.
     "test_kernel.py": "kernel",
+    "test_kernel_events.py": "kernel",  # the compiled margins: the same cache
+    "test_kernel_policy.py": "kernel",
     "test_uncertainty.py": "kernel",
 }
 
