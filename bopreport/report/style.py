@@ -84,7 +84,6 @@ def fixed_layout(fig: Figure, axes: Any) -> None:
     """Place the panels of a one-column figure at fixed margins, with the right margin
     taken from the widest outside legend (measured on its own, which costs a few text
     extents instead of a full draw of the figure as constrained layout does)."""
-    width, height = fig.get_size_inches()
     renderer = fig.canvas.get_renderer()
     right = LEGEND_PAD_IN
     for ax in axes:
@@ -95,14 +94,21 @@ def fixed_layout(fig: Figure, axes: Any) -> None:
         # its own width: the same at any panel width)
         reach = (legend.get_window_extent(renderer).x1 - ax.bbox.x1) / fig.dpi
         right = max(right, reach + LEGEND_PAD_IN)
-    n = len(axes)
-    free = height - FIXED_TOP_IN - FIXED_BOTTOM_IN - (n - 1) * FIXED_GAP_IN
+    _place(fig, len(axes), FIXED_LEFT_IN, right, FIXED_BOTTOM_IN, FIXED_TOP_IN, FIXED_GAP_IN)
+
+
+def _place(
+    fig: Figure, n: int, left: float, right: float, bottom: float, top: float, gap: float
+) -> None:
+    """``n`` stacked panels with these margins and the gap between panels [in]."""
+    width, height = fig.get_size_inches()
+    free = height - top - bottom - (n - 1) * gap
     fig.subplots_adjust(
-        left=FIXED_LEFT_IN / width,
+        left=left / width,
         right=1.0 - right / width,
-        bottom=FIXED_BOTTOM_IN / height,
-        top=1.0 - FIXED_TOP_IN / height,
-        hspace=FIXED_GAP_IN / (free / n) if n > 1 else 0.0,
+        bottom=bottom / height,
+        top=1.0 - top / height,
+        hspace=gap / (free / n) if n > 1 else 0.0,
     )
 
 
@@ -116,7 +122,6 @@ def measured_layout(fig: Figure, axes: Any) -> None:
     layout measures twice and solves for the grid, about half of such a figure's cost)."""
     import matplotlib
 
-    width, height = fig.get_size_inches()
     # measured at the resolution savefig lays the figure out at, as constrained layout
     # was (hinted text is a few per cent wider or narrower at other resolutions)
     screen_dpi = fig.dpi
@@ -140,11 +145,4 @@ def measured_layout(fig: Figure, axes: Any) -> None:
     top, bottom = over[0][3] + PAD_IN, over[-1][2] + PAD_IN
     n = len(axes)
     gap = max((over[i][2] + over[i + 1][3] + 2 * PAD_IN for i in range(n - 1)), default=0.0)
-    free = height - top - bottom - (n - 1) * gap
-    fig.subplots_adjust(
-        left=left / width,
-        right=1.0 - right / width,
-        bottom=bottom / height,
-        top=1.0 - top / height,
-        hspace=gap / (free / n) if n > 1 else 0.0,
-    )
+    _place(fig, n, left, right, bottom, top, gap)
