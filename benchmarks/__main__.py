@@ -138,6 +138,26 @@ def print_build_stages() -> None:
         print(f"  {'':4s}{stage:40s} {seconds:9.2f} s  {100 * seconds / total:5.1f} %")
 
 
+def print_solve_split(params, t_end: float, solve: float) -> None:
+    """What limits the kernel's solve: its steps and calls, and what a call of the compiled
+    RHS and Jacobian costs from Python through numba's dispatcher (an upper bound of
+    LSODA's callbacks, which skip the dispatch: docs/model.md section 10, session 5)."""
+    times = simulate_times(params, t_end=t_end, kernel=True)
+    rec = times.solver
+    model = Model(params, "scenario_1")
+    rhs, jac = kernel._functions()["rhs"], kernel._functions()["jac"]
+    args = kernel.pack(model)
+    y = model.y0.copy()
+    n = 2000
+    per_rhs = median_of(lambda: [rhs(0.0, y, *args) for _ in range(n)], 3, time.process_time)
+    per_jac = median_of(lambda: [jac(0.0, y, *args) for _ in range(n)], 3, time.process_time)
+    calls = rec["nfev"] * per_rhs / n + rec["njev"] * per_jac / n
+    print(f"  {'':4s}{rec['steps']} steps, {rec['nfev']} RHS and {rec['njev']} Jacobian calls; "
+          f"a call from Python costs {per_rhs / n * 1e6:.1f} / {per_jac / n * 1e6:.1f} us, "
+          f"so the calls are at most {calls * 1e3:.1f} ms of the {solve * 1e3:.1f} ms "
+          "(the rest: LSODA's Fortran, its C wrapper and the Python step loop)")  # fmt: skip
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
@@ -181,6 +201,7 @@ def main() -> None:
             lambda: simulate_times(params, t_end=t_end, kernel=True), r, time.process_time
         )
         line("one solve: lean, compiled kernel", fast, naive, GOALS["solve"])
+        print_solve_split(params, t_end, fast)
         # the first kernel solve in a new process loads every entry point from numba's
         # cache (compiles them, 60-120 s, when the cache is cold)
         t0 = time.perf_counter()
