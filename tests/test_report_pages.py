@@ -217,3 +217,21 @@ def test_quasi_static_at_both_flows_agree_in_json_pdf_and_cli(thesis) -> None:
     assert "the limit's average flow" in thesis.pages[0]
     assert "at the simulated peak" in thesis.pages[0]
     assert "The verdict is the simulation's" in thesis.pdf
+
+
+def test_the_all_stall_text_stays_inside_its_panel():
+    """The all-stall statement of Fig. 2 (thesis: all 7 set points stall on the pipe) ran
+    over the panel's y-axis label as one long line; it must fit inside the axes."""
+    from bopreport.outcome import ClosingCurve
+    from bopreport.report.plots import plot_closing_curve
+
+    pressures = tuple(float(p) * PSI for p in np.linspace(1500, 3000, 7))
+    curve = ClosingCurve("scenario_2", pressures, (None,) * 7, (None,) * 7, 30.0, "30 s")
+    fig = plot_closing_curve(curve, required=4508 * PSI)
+    renderer = fig.canvas.get_renderer()
+    (ax,) = [a for a in fig.axes if any("set points up to" in t.get_text() for t in a.texts)]
+    (text,) = [t for t in ax.texts if "set points up to" in t.get_text()]
+    fig.draw_without_rendering()  # the text's box is sized at draw time
+    box = text.get_bbox_patch().get_window_extent(renderer)
+    panel = ax.get_window_extent(renderer)
+    assert panel.x0 <= box.x0 and box.x1 <= panel.x1, (box, panel)

@@ -375,8 +375,10 @@ def plot_closing_curve(
         if stalled and len(stalled) == len(p_bar):
             top_p = float(max(curve.pressures))
             what = "shear" if curve.scenario == "scenario_2" else "close"
+            # two lines: one would be wider than the panel and run over the y label
+            # (matplotlib's wrap=True wraps at the figure's edge, not the axes')
             why = (
-                f": the ram cannot {what} below {required / PSI:,.0f} psi "
+                f":\nthe ram cannot {what} below {required / PSI:,.0f} psi "
                 f"({required / BAR:.4g} bar, quasi-static requirement)"
                 if required is not None and required > top_p
                 else ": no simulated set point closes"
@@ -390,7 +392,6 @@ def plot_closing_curve(
                 ha="center",
                 va="center",
                 fontsize=7.5,
-                wrap=True,
                 bbox={"facecolor": "white", "edgecolor": "#a00000", "linewidth": 0.8},
             )
         if curve.governing_limit is not None:
