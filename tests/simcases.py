@@ -272,3 +272,16 @@ def with_(params: Parameters, **kw) -> Parameters:
 
 def piston_area(d: float) -> float:
     return math.pi / 4.0 * d * d
+
+
+def times_summary(times) -> tuple:
+    """What two solves of one case must agree in, bit for bit: the times, termination,
+    shear credit, events and solver counters (not the wall time)."""
+    return (
+        times.closing_time,
+        times.seal_time,
+        times.termination,
+        times.shear_credit,
+        [(e.name, e.time) for e in times.events],
+        {k: v for k, v in times.solver.items() if k != "wall_time_s"},
+    )

@@ -20,6 +20,7 @@ from bopreport.simulation import solver, stepper
 from bopreport.simulation.scenarios import SCENARIOS
 from bopreport.simulation.solver import simulate_times
 from bopreport.workbook.validate import load_parameters
+from tests.simcases import times_summary as _summary
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "input_sheets"
 
@@ -88,17 +89,6 @@ def _example_cases():
             if sc.drill_pipe and not params.drill_pipe.present:
                 continue
             yield pytest.param(params, sid, id=f"{book}-{sid}")
-
-
-def _summary(times):
-    return (
-        times.closing_time,
-        times.seal_time,
-        times.termination,
-        times.shear_credit,
-        [(e.name, e.time) for e in times.events],
-        {k: v for k, v in times.solver.items() if k != "wall_time_s"},
-    )
 
 
 @pytest.mark.parametrize(("params", "sid"), list(_example_cases()))

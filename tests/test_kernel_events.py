@@ -38,6 +38,7 @@ from tests.simcases import (
     thesis_case,
     with_,
 )
+from tests.simcases import times_summary as _summary
 
 pytest.importorskip("numba")
 
@@ -221,17 +222,6 @@ def test_the_compiled_counter_stops_at_the_reference_call() -> None:
 
 
 # ------------------------------------------------------------- whole solves, bit for bit
-
-
-def _summary(times):
-    return (
-        times.closing_time,
-        times.seal_time,
-        times.termination,
-        times.shear_credit,
-        [(e.name, e.time) for e in times.events],
-        {k: v for k, v in times.solver.items() if k != "wall_time_s"},
-    )
 
 
 @pytest.mark.parametrize("book", BOOKS)
