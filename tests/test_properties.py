@@ -28,7 +28,7 @@ from pathlib import Path
 
 import hypothesis.strategies as st
 import pytest
-from hypothesis import HealthCheck, Phase, event, given, settings
+from hypothesis import HealthCheck, Phase, event, given, note, settings
 
 from bopreport.compliance.limits import governing_limits, horizon
 from bopreport.constants import PSI
@@ -102,6 +102,14 @@ def _number(lo: float, hi: float, log: bool) -> st.SearchStrategy[float]:
     return st.floats(lo, hi).map(lambda v: float(f"{v:.4g}"))
 
 
+def _labelled(draw, strategy: st.SearchStrategy, label: str):
+    """One draw, named in the falsifying example's report: ``note`` is hypothesis's public
+    way to do so (``draw(..., label=)`` was never public and 6.177 refuses it)."""
+    value = draw(strategy)
+    note(f"{label} = {value!r}")
+    return value
+
+
 @st.composite
 def edits(draw, which: str) -> dict:
     """A handful of redrawn inputs, in SI, as make_edited arguments."""
@@ -118,28 +126,28 @@ def edits(draw, which: str) -> dict:
     for name in chosen:
         if name in KEYS:
             sheet, unit, *_, log = KEYS[name]
-            value = draw(_number(*_range(name, which), log), label=name)
+            value = _labelled(draw, _number(*_range(name, which), log), name)
             params.setdefault(sheet, {})[name] = (value, unit)
             if name == "piston_diameter":
                 piston = value
             if name == "well_pressure":
                 params["Well"]["well_depth"] = None
     if "rod_diameter" in chosen:
-        ratio = draw(st.floats(*ROD_RATIO[which]), label="rod/piston")
+        ratio = _labelled(draw, st.floats(*ROD_RATIO[which]), "rod/piston")
         params.setdefault("Cylinder", {})["rod_diameter"] = (float(f"{ratio * piston:.4g}"), "m")
     if "friction" in chosen:
         (flo, fhi), ratio = FRICTION[which]
-        fc = draw(_number(flo, fhi, False), label="coulomb_force")
-        fs = fc * draw(st.floats(*ratio), label="static/coulomb")
+        fc = _labelled(draw, _number(flo, fhi, False), "coulomb_force")
+        fs = fc * _labelled(draw, st.floats(*ratio), "static/coulomb")
         params["Friction"] = {"coulomb_force": (fc, "N"), "static_force": (round(fs, 6), "N")}
     hose = None
     if "hose" in chosen:
         (llo, lhi), (dlo, dhi) = HOSE[which]
         hose = (
-            draw(_number(llo, lhi, True), label="hose length [m]"),
-            draw(_number(dlo, dhi, True), label="hose bore [mm]"),
+            _labelled(draw, _number(llo, lhi, True), "hose length [m]"),
+            _labelled(draw, _number(dlo, dhi, True), "hose bore [mm]"),
         )
-    pipe = draw(st.booleans(), label="drill pipe present")
+    pipe = _labelled(draw, st.booleans(), "drill pipe present")
     params["DrillPipe"] = {"present": "yes" if pipe else "no"}
     params["Solver"] = {"max_wall_time": (WALL, "s")}
     return {"params": params, "hose": hose}
