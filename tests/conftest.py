@@ -36,11 +36,35 @@ SHARED_WORKER = {
 }
 
 
+# The markers of pyproject.toml, by module (the README's fast subset deselects them):
+# kernel: compiles or loads the numba kernel; pdf: renders reports with WeasyPrint;
+# slow: more than about 15 s of CPU in the suite's duration listing (pytest --durations).
+MARKS = {
+    "test_kernel.py": ("kernel",),
+    "test_kernel_events.py": ("kernel",),
+    "test_kernel_policy.py": ("kernel",),
+    "test_uncertainty.py": ("kernel", "slow"),
+    "test_properties.py": ("slow",),
+    "test_build.py": ("pdf", "slow"),
+    "test_report.py": ("pdf", "slow"),
+    "test_report_pages.py": ("pdf", "slow"),
+    "test_one_answer.py": ("pdf", "slow"),
+    "test_shear_credit.py": ("pdf", "slow"),
+    "test_interrupts.py": ("pdf", "slow"),
+    "test_output_faults.py": ("pdf", "slow"),
+    "test_hostile_files.py": ("pdf", "slow"),
+    "test_calibration.py": ("slow",),
+    "test_validation_guards.py": ("slow",),
+}
+
+
 @pytest.hookimpl(tryfirst=True)  # xdist reads the marks once collection is finished
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     for item in items:
         name = item.path.name
         item.add_marker(pytest.mark.xdist_group(SHARED_WORKER.get(name, name)))
+        for mark in MARKS.get(name, ()):
+            item.add_marker(mark)
 
 
 def find_row(ws, key: str) -> int:
