@@ -71,6 +71,11 @@ def test_the_synthetic_trace_is_read_past_its_line_of_origin():
         ("time [s],close_pressure [psi]\n0,10\n1,1e9\n", "row 3: close_pressure 1e9 psi is"),
         ("# logger X\ntime [s],flow [gpm]\n0,1\n1,2\n", "row 2: no channel"),
         ("close_pressure [psi],time [s]\n0,1\n", "the first column must be 'time [s]'"),
+        # a logger's gap or overflow: a sample, not a crash (float() reads both)
+        ("time [s],close_pressure [psi]\n0,10\n1,nan\n", "row 3: close_pressure 'nan' is not a"),
+        ("time [s],close_pressure [psi]\n0,10\n1,-inf\n", "row 3: close_pressure '-inf' is not"),
+        # one quoted field over the csv module's 131,072-character field limit
+        ("time [s],close_pressure [psi]\n0,\"" + "1" * 140_000 + "\"\n", "row 2: not a CSV row"),
     ],
 )
 def test_a_bad_trace_is_an_error_naming_file_and_row(tmp_path, text, says):
@@ -94,6 +99,25 @@ def test_a_trace_over_the_size_limit_is_refused_unread(tmp_path, monkeypatch):
     monkeypatch.setattr(traces, "MAX_TRACE_BYTES", 100)
     path = _workbook(tmp_path, [_trace(tmp_path, "time [s],position [in]\n" + "0,0\n" * 60)])
     assert any("bytes; at most 100 are read" in e for e in _errors(path))
+
+
+def test_a_trace_of_blank_lines_is_refused_at_the_row_limit_without_holding_it(tmp_path):
+    """4.9 MB of blank lines (under the byte limit): refused for its rows. Held as a list of
+    rows it took about 470 MB; read row by row the reader stops at the limit. The bound:
+    100,001 empty rows as lists are about 6 MB, so 60 MB is well above the streamed cost
+    and far below the old one."""
+    import tracemalloc
+
+    trace = tmp_path / "blank.csv"
+    trace.write_text("time [s],position [in]\n" + "\n" * 4_900_000)
+    tracemalloc.start()
+    try:
+        with pytest.raises(traces.Bad, match="more than 100,000 rows"):
+            traces.read_trace("blank.csv", tmp_path / "w.xlsx")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 60e6, peak
 
 
 @pytest.mark.parametrize(

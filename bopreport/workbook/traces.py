@@ -121,11 +121,31 @@ def _value(cell: str, key: str, unit: str, where: str) -> float:
         number = float(text)
     except ValueError:
         raise Bad(f"{where}: {key} '{safe_text(text[:40])}' is not a number") from None
-    si = to_si(number, unit, DIMENSION[key])
+    try:
+        si = to_si(number, unit, DIMENSION[key])
+    except UnitError:  # nan, inf: a logger's gap or overflow, not a sample
+        raise Bad(f"{where}: {key} '{safe_text(text[:40])}' is not a finite number") from None
     lo, hi = BOUNDS[key]
     if not (math.isfinite(si) and lo <= si <= hi):
         raise Bad(f"{where}: {key} {text} {unit} is outside {lo:g} .. {hi:g} (SI); check the unit")
     return si
+
+
+def _rows(body: str, dialect: str, shown: str, skipped: int) -> list[list[str]]:
+    """The CSV rows, read one at a time so that a file of blank lines is refused at the row
+    limit instead of after it is all in memory (a list per row: about 100 B each)."""
+    rows: list[list[str]] = []
+    reader = csv.reader(io.StringIO(body), delimiter=dialect)
+    try:
+        for row in reader:
+            if len(rows) > MAX_TRACE_ROWS:
+                more = f"more than {MAX_TRACE_ROWS:,} rows"
+                raise Bad(f"trace file '{shown}' has {more}; resample it")
+            rows.append(row)
+    except csv.Error as exc:  # e.g. a field over csv's size limit: a broken or binary file
+        line = skipped + reader.line_num
+        raise Bad(f"trace file '{shown}' row {line}: not a CSV row ({exc})") from None
+    return rows
 
 
 def read_trace(name: str, workbook: Path) -> Trace:
@@ -133,15 +153,15 @@ def read_trace(name: str, workbook: Path) -> Trace:
     path = trace_path(name, workbook)
     shown = safe_text(name)
     text = _open(path, shown)
-    lines = text.splitlines()
-    skipped = 0  # leading '#' lines: a logger's header, a data set's line of origin
-    while skipped < len(lines) and lines[skipped].lstrip().startswith("#"):
-        skipped += 1
-    body = "\n".join(lines[skipped:])
+    stream = io.StringIO(text)
+    skipped, start = 0, 0  # leading '#' lines: a logger's header, a data set's line of origin
+    for line in stream:
+        if not line.lstrip().startswith("#"):
+            break
+        skipped, start = skipped + 1, stream.tell()
+    body = text[start:]
     dialect = ";" if body.count(";") > body.count(",") else ","
-    rows = list(csv.reader(io.StringIO(body), delimiter=dialect))
-    if len(rows) > MAX_TRACE_ROWS + 1:
-        raise Bad(f"trace file '{shown}' has {len(rows):,} rows; at most {MAX_TRACE_ROWS:,}")
+    rows = _rows(body, dialect, shown, skipped)
     if not rows:
         raise Bad(f"trace file '{shown}' is empty")
     columns = _columns(rows[0], shown, skipped + 1)
