@@ -33,6 +33,7 @@ from bopreport.cli.console import (
     _show_warning,
     print_warnings,
 )
+from bopreport.errors import BopReportError
 
 __all__ = [
     "CALIBRATION_FOLDER",
@@ -61,7 +62,9 @@ class _Main(click.Group):
     def invoke(self, ctx: click.Context) -> Any:
         try:
             return super().invoke(ctx)
-        except KeyboardInterrupt as exc:
+        except (KeyboardInterrupt, BopReportError) as exc:
+            # a BopReportError here was raised before any workbook's own handler (an option
+            # checked once for the whole command): its message and exit code, no traceback
             if ctx.params.get("debug"):
                 raise
             ctx.exit(_report_error(exc))

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import os
+import re
 from collections.abc import Callable
 from typing import Any
 
@@ -43,13 +44,56 @@ class LazyExecutor(concurrent.futures.Executor):
                 self.client.close()
 
 
+# Dask's address schemes (distributed.comm: the registered backends); inproc is one
+# process's own cluster, which a command line cannot reach
+SCHEMES = ("tcp", "tls", "ucx", "ws", "wss")
+_ADDRESS = re.compile(r"^(?:(?P<scheme>[a-z]+)://)?(?P<host>\[[0-9a-fA-F:.]+\]|[^\s:/\[\]]+):(?P<port>\d{1,5})/?$")
+
+
+def usable_cpus() -> int:
+    """The CPUs this process may run on (the affinity mask: a container's or taskset's
+    limit), else the machine's count."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except (AttributeError, OSError):  # not on every platform
+        return os.cpu_count() or 1
+
+
+def pool_size(jobs: int | None) -> int:
+    """Worker processes for ``--jobs``: one per usable CPU by default, and never more
+    (the study's runs are CPU-bound: a worker more than the CPUs only adds a process's
+    memory and start-up; with the fork start method the pool starts all of them at once)."""
+    cpus = usable_cpus()
+    return min(jobs, cpus) if jobs else cpus
+
+
+def check_scheduler(address: str) -> str:
+    """``address`` if it reads as a Dask scheduler address (``tcp://host:8786``, or
+    ``host:8786``); InputError before any work otherwise (Dask itself says so only on the
+    first sample, after the scenarios have run)."""
+    m = _ADDRESS.match(address.strip())
+    scheme = (m.group("scheme") or "tcp") if m else ""
+    if not m or scheme not in SCHEMES or not 0 < int(m.group("port")) < 65536:
+        shown = address.strip()[:80] or "(empty)"
+        raise InputError(
+            f"--scheduler / BOPREPORT_SCHEDULER '{shown}' is not a Dask scheduler address: "
+            "give tcp://host:port, e.g. tcp://10.0.0.5:8786 (unset BOPREPORT_SCHEDULER to "
+            "run the study on this machine)"
+        )
+    return address.strip()
+
+
 def study_executor(jobs: int | None, scheduler: str | None) -> LazyExecutor:
-    """A process pool of ``jobs`` workers, or a Dask cluster's executor at ``scheduler``."""
+    """A process pool of ``jobs`` workers (at most one per usable CPU), or a Dask
+    cluster's executor at ``scheduler`` (checked here, before any work)."""
+    if scheduler is not None:
+        scheduler = check_scheduler(scheduler)
 
     def pool() -> tuple[concurrent.futures.Executor, Any]:
-        n = jobs or os.cpu_count() or 1
+        n = pool_size(jobs)
         ex = concurrent.futures.ProcessPoolExecutor(n, initializer=worker_init)
-        ex.name = f"ProcessPoolExecutor, {n} processes"  # type: ignore[attr-defined]
+        capped = f" (--jobs {jobs} capped at the usable CPUs)" if jobs and jobs > n else ""
+        ex.name = f"ProcessPoolExecutor, {n} processes{capped}"  # type: ignore[attr-defined]
         return ex, None
 
     def dask() -> tuple[concurrent.futures.Executor, Any]:
