@@ -56,6 +56,7 @@ from bopreport.parameters import Parameters
 from bopreport.simulation.lines import LINE_IMPEDANCE, Lines, face_impedance
 from bopreport.simulation.requirement import ambient_pressures, break_away_force
 from bopreport.simulation.scenarios import Scenario, get_scenario
+from bopreport.simulation.state import State
 
 # End stop: penetration under the largest force the circuit can produce, as a fraction
 # of the stroke. 1e-4 x 0.5 m = 50 um: stiff enough that the closed position is exact
@@ -121,10 +122,13 @@ class Model:
     Built once per simulation from :class:`~bopreport.parameters.Parameters` and a
     :class:`~bopreport.simulation.scenarios.Scenario` (or its id); :meth:`rhs` and
     :meth:`jac` are scalar :mod:`math` code on floats over constants stored on the
-    instance.
+    instance. The initial state ``y0`` is rest (:meth:`_initial_state`), or ``start``,
+    the state a previous step left (:meth:`State.to_vector
+    <bopreport.simulation.state.State.to_vector>` maps its physical names onto this
+    operation's slots).
     """
 
-    def __init__(self, params: Parameters, scenario: str | Scenario):
+    def __init__(self, params: Parameters, scenario: str | Scenario, start: State | None = None):
         scenario = get_scenario(scenario)
         self.params = params
         self.scenario = scenario
@@ -138,6 +142,8 @@ class Model:
         self._init_volumes(params)
         self._layout()
         self._initial_state()
+        if start is not None:
+            self.y0 = start.to_vector(self)
 
     # ------------------------------------------------------------------ constants
     def _init_ram(self, params: Parameters) -> None:

@@ -20,7 +20,8 @@ F_well              well pressure on the operating rod (opposes closing) [N]
 F_friction, F_drag, F_shear, F_stop
                     resisting forces, positive when they oppose closing [N]
 F_net               m dv/dt [N]
-V_delivered         fluid delivered by the source since t = 0 [m^3]
+V_delivered         fluid delivered by the source since t = 0 [m^3]; a run from a start
+                    state counts on from the state's (State.delivered: the bank's)
 V_chamber_in        fluid delivered into the pressurised chamber(s) since t = 0, total
                     over the operators [m^3]; line flows are totals too
 p_bank              accumulator bank pressure (accumulator supply only) [Pa]
@@ -36,6 +37,7 @@ from typing import Any, Literal
 import numpy as np
 
 from bopreport.hydraulics.correlation import Correlation
+from bopreport.simulation.state import State
 
 # Why a run ended: the operation reached its end of travel (closed / opened), the ram
 # came to rest short of it with too little force to go on (stalled), or the time
@@ -167,6 +169,9 @@ class Result:
     seal_basis: str = ""
     # the shear's quasi-static verdict (scenario 2 runs that reached full stroke)
     shear_credit: ShearCredit | None = None
+    # the state at the end of the run, in physical names: a next step starts from it
+    # (simulation.experiment); not in results.json
+    end_state: State | None = None
 
     def event_time(self, name: str) -> float | None:
         """Time of the first event called ``name`` [s], or None."""

@@ -35,6 +35,7 @@ from bopreport.simulation.requirement import SealCriterion, seal_criterion
 from bopreport.simulation.results import Event, Result, ShearCredit, Termination, Times
 from bopreport.simulation.scenarios import SCENARIO_1, Scenario, get_scenario
 from bopreport.simulation.segmented import SegmentedModel
+from bopreport.simulation.state import State
 
 DEFAULT_HORIZON = 3.0 * 45.0  # [s]: 3 x the longest response-time limit in use
 METHODS = ("BDF", "Radau", "LSODA")
@@ -101,6 +102,7 @@ def simulate(
     scenario: str | Scenario = SCENARIO_1,
     *,
     t_end: float | None = None,
+    start: State | None = None,
 ) -> Result:
     """Simulate one operation of the function and return its :class:`Result`.
 
@@ -114,15 +116,20 @@ def simulate(
     t_end : float, optional
         Time horizon [s]. Default ``SolverSettings.time_horizon``, else 135 s
         (3 x 45 s). A ram not closed by then is reported stalled.
+    start : State, optional
+        The state the operation starts from (the end state of a previous step,
+        :mod:`bopreport.simulation.experiment`); None: rest, as the scenarios start.
+        The run's own end state is ``Result.end_state``.
 
     Raises
     ------
     SimulationError
-        The model cannot be built from the parameters, the integrator failed, or the
-        evaluation or wall-time budget was spent.
+        The model cannot be built from the parameters (or from ``start``), the
+        integrator failed, or the evaluation or wall-time budget was spent.
     """
     wall0 = time.perf_counter()
-    return _integrate(params, scenario, t_end, lean=False, kernel=False).result(wall0)
+    run = _integrate(params, scenario, t_end, lean=False, kernel=False, start=start)
+    return run.result(wall0)
 
 
 def simulate_times(
@@ -146,7 +153,12 @@ def simulate_times(
 
 
 def _integrate(
-    params: Parameters, scenario: str | Scenario, t_end: float | None, lean: bool, kernel: bool
+    params: Parameters,
+    scenario: str | Scenario,
+    t_end: float | None,
+    lean: bool,
+    kernel: bool,
+    start: State | None = None,
 ) -> _Run:
     """Build the model and integrate it (restarting with Radau when the method crawls)."""
     sc = get_scenario(scenario)
@@ -156,9 +168,16 @@ def _integrate(
     method = settings.method
     if method not in METHODS:
         raise SimulationError(f"solver method {method!r} must be one of {', '.join(METHODS)}")
+    if start is not None and settings.line_segments > 1:
+        raise SimulationError(
+            f"{sc.id}: a start state needs the lumped line model (line_segments = 1)"
+        )
     try:
         # issue 10.2: N > 1 cells per line is the segmented (wave-carrying) model
-        model = Model(params, sc) if settings.line_segments <= 1 else SegmentedModel(params, sc)
+        if settings.line_segments <= 1:
+            model = Model(params, sc, start)
+        else:
+            model = SegmentedModel(params, sc)
     except ValueError as exc:
         raise SimulationError(f"cannot build the {sc.id} model: {exc}") from None
     horizon = float(t_end or settings.time_horizon or DEFAULT_HORIZON)
@@ -604,4 +623,5 @@ class _Run:
             numerics=m.numerics(),
             seal_basis=self.seal.basis if self.seal else "",
             shear_credit=shear,
+            end_state=State.from_model(m, self.y_final),
         )

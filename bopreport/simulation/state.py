@@ -1,0 +1,259 @@
+"""The physical state of one function and its circuit between steps (docs/model.md,
+"Steps and start states").
+
+:class:`State` is what one step hands to the next: the ram, both chambers, the flow
+and the SPM-valve-end pressure of each line, named by the physical line (the close
+line stays the close line in an opening), the fluid the source has delivered, and the
+bank's gas state. It is the one place that knows how those names map onto an
+operation's state vector, where the function lines swap places (:mod:`.model`: in a
+close the pressurised line *b* is the close line and the return line *c* the open
+line; in an opening the other way round, with flows in the operation's direction):
+
+==================  ============================  ============================
+record              close (model slot)            open (model slot)
+==================  ============================  ============================
+Q_supply            Q_a                           Q_a
+Q_close             Q_b                           -Q_c
+Q_open              Q_c                           -Q_b
+Q_vent              Q_d                           Q_d
+p_spm_supply        p_U                           p_U
+p_spm_close         p_U (no supply line: p_src)   p_D (no vent line: p_vent)
+p_spm_open          p_D (no vent line: p_vent)    p_U (no supply line: p_src)
+p_spm_vent          p_D                           p_D
+==================  ============================  ============================
+
+Flows are the inertial flows of the line columns, positive in the lines' nominal
+directions (supply -> close chamber, open chamber -> vent: those of the ``Q_`` output
+series). Pressures are gauge [Pa].
+
+The SPM valve switches at a step's command. The lumped node on each side of the valve
+holds half of each line that meets there (``U``: supply and pressurised line, ``D``:
+return and vent line), and the halves that meet change with the operation; the node's
+pressure at the switch is the one that holds the fluid the halves held
+(:func:`mixed_pressure`), so the switch neither creates nor loses fluid and what the
+source delivers afterwards is counted by ``V_src``, the bank's account. Nothing here imports the
+model: the mapping reads its slots through :class:`StateSlots`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from bopreport.hydraulics.aeration import compliance_integral
+from bopreport.hydraulics.gas import BankCurve, nitrogen_property
+
+
+@dataclass(frozen=True)
+class BankState:
+    """Gas side of an accumulator bank after it has delivered ``fluid_drawn``.
+
+    fluid_drawn : fluid delivered since the bank was charged [m^3]
+    gas_pressure : gauge gas pressure [Pa] (the bank curve: the gas law, and the
+        collapse of an emptied bank)
+    gas_temperature : gas temperature [K] by the bank's gas law (the charge
+        temperature for the isothermal laws; no heat exchange between steps)
+    """
+
+    fluid_drawn: float
+    gas_pressure: float
+    gas_temperature: float
+
+
+@dataclass(frozen=True)
+class State:
+    """State of a function and its circuit at the end of a step, in physical names.
+
+    x, v : ram travel from fully open [m] and velocity [m/s]
+    p_close_chamber, p_open_chamber : chamber pressures [Pa]
+    Q_supply, Q_close, Q_open, Q_vent : inertial line flows [m^3/s], positive supply ->
+        close chamber and open chamber -> vent; None for an empty supply or vent line
+    p_spm_supply, p_spm_close, p_spm_open, p_spm_vent : pressure at the SPM-valve end of
+        each line [Pa]; None for an empty supply or vent line
+    delivered : fluid the source has delivered since the first step's start [m^3]
+    bank : the accumulator bank's state; None for a regulated supply
+    z : LuGre bristle deflection [m]; None for the other friction laws
+    """
+
+    x: float
+    v: float
+    p_close_chamber: float
+    p_open_chamber: float
+    Q_supply: float | None
+    Q_close: float
+    Q_open: float
+    Q_vent: float | None
+    p_spm_supply: float | None
+    p_spm_close: float
+    p_spm_open: float
+    p_spm_vent: float | None
+    delivered: float
+    bank: BankState | None = None
+    z: float | None = None
+
+    @classmethod
+    def from_model(cls, model: StateSlots, y: np.ndarray) -> State:
+        """The state an operation's model reaches at state vector ``y``."""
+        s = [float(u) for u in y]
+        a, d = model.la is not None, model.ld is not None
+        Vs = s[model.iVs]
+        p_src = model.source_pressure(Vs)[0]
+        p_pressurised = s[model.ipU] if a else p_src  # the pressurised line's SPM end
+        p_return = s[model.ipD] if d else model.p_vent
+        Qb, Qc = s[model.iQb], s[model.iQc]
+        if model.closing:
+            Q_close, Q_open, p_close, p_open = Qb, Qc, p_pressurised, p_return
+        else:
+            Q_close, Q_open, p_close, p_open = -Qc, -Qb, p_return, p_pressurised
+        return cls(
+            x=s[0],
+            v=s[1],
+            p_close_chamber=s[2],
+            p_open_chamber=s[3],
+            Q_supply=s[model.iQa] if a else None,
+            Q_close=Q_close,
+            Q_open=Q_open,
+            Q_vent=s[model.iQd] if d else None,
+            p_spm_supply=s[model.ipU] if a else None,
+            p_spm_close=p_close,
+            p_spm_open=p_open,
+            p_spm_vent=s[model.ipD] if d else None,
+            delivered=Vs,
+            bank=None if model.bank is None else bank_state(model.bank, Vs),
+            z=s[model.iz] if model.iz >= 0 else None,
+        )
+
+    def to_vector(self, model: StateSlots) -> np.ndarray:
+        """This state as the initial state vector of ``model``'s operation.
+
+        Raises ValueError when the state does not fit the model's circuit (a supply or
+        vent line, a bank, a LuGre state present in one and not the other).
+        """
+        self._check_fits(model)
+        y = np.zeros(model.n)
+        y[0], y[1] = self.x, self.v
+        y[2], y[3] = self.p_close_chamber, self.p_open_chamber
+        if model.closing:
+            y[model.iQb], y[model.iQc] = self.Q_close, self.Q_open
+            p_b, p_c = self.p_spm_close, self.p_spm_open
+        else:
+            y[model.iQb], y[model.iQc] = -self.Q_open, -self.Q_close
+            p_b, p_c = self.p_spm_open, self.p_spm_close
+        beta, air = model.beta, model.air
+        if model.la is not None:
+            assert self.Q_supply is not None and self.p_spm_supply is not None
+            y[model.iQa] = self.Q_supply
+            parts = ((model.la.volume, self.p_spm_supply), (model.lb.volume, p_b))
+            y[model.ipU] = mixed_pressure(parts, beta, air)
+        if model.ld is not None:
+            assert self.Q_vent is not None and self.p_spm_vent is not None
+            y[model.iQd] = self.Q_vent
+            parts = ((model.lc.volume, p_c), (model.ld.volume, self.p_spm_vent))
+            y[model.ipD] = mixed_pressure(parts, beta, air)
+        y[model.iVs] = self.delivered
+        y[model.iVin] = 0.0  # the fluid into this step's pressurised chamber
+        if model.iz >= 0:
+            y[model.iz] = self.z
+        return y
+
+    def _check_fits(self, model: StateSlots) -> None:
+        for what, here, there in (
+            ("a supply line", self.Q_supply is not None, model.la is not None),
+            ("a vent line", self.Q_vent is not None, model.ld is not None),
+            ("an accumulator bank", self.bank is not None, model.bank is not None),
+            ("a LuGre friction state", self.z is not None, model.iz >= 0),
+        ):
+            if here != there:
+                has = ("has", "has none") if here else ("has none", "has")
+                raise ValueError(f"the start state {has[0]} of {what}; the model {has[1]}")
+        if self.bank is not None and model.bank is not None:
+            p = model.bank.pressure(self.delivered)[0]
+            if not math.isclose(p, self.bank.gas_pressure, rel_tol=1e-9, abs_tol=1.0):
+                raise ValueError(
+                    f"the start state's bank pressure {self.bank.gas_pressure:.6g} Pa is not"
+                    f" this bank's {p:.6g} Pa after {self.delivered:.6g} m^3: another bank"
+                )
+
+
+class StateSlots(Protocol):
+    """What :class:`State` reads of an operation's model (``simulation.model.Model``)."""
+
+    closing: bool
+    n: int
+    la: _Line | None
+    lb: _Line
+    lc: _Line
+    ld: _Line | None
+    iQa: int
+    iQb: int
+    iQc: int
+    iQd: int
+    ipU: int
+    ipD: int
+    iVs: int
+    iVin: int
+    iz: int
+    p_vent: float
+    beta: float
+    air: float
+    bank: BankCurve | None
+
+    def source_pressure(self, V_src: float) -> tuple[float, float]: ...
+
+
+class _Line(Protocol):
+    volume: float
+
+
+def bank_state(curve: BankCurve, fluid_drawn: float) -> BankState:
+    """The bank's gas state after delivering ``fluid_drawn`` [m^3] from charge.
+
+    Pressure from the bank curve the ODE uses; temperature by the bank's gas law from
+    the charge state (V1, T): polytropic ``T (V1 / V)^(n - 1)`` (n = 1 isothermal),
+    real gas isothermal ``T``, real gas isentropic ``T(rho, s1)`` (CoolProp), at the gas
+    volume ``V = V1 + fluid_drawn`` (at most the bottles' V0).
+    """
+    bank = curve.bank
+    V = min(max(curve.V1 + fluid_drawn, 0.05 * curve.V1), curve.V0)
+    if bank.gas_model == "real_adiabatic":
+        T = nitrogen_property("T", "Dmass", bank.gas_mass / V, "Smass", bank.charge_entropy)
+    elif bank.is_real_gas:
+        T = bank.temperature
+    else:
+        T = bank.temperature * (curve.V1 / V) ** (curve.n - 1.0)
+    return BankState(fluid_drawn, curve.pressure(fluid_drawn)[0], T)
+
+
+def mixed_pressure(parts: tuple[tuple[float, float], ...], beta: float, air: float) -> float:
+    """Pressure [Pa] of one node made of volumes ``(V_i, p_i)`` joined at once, that holds
+    the fluid they held.
+
+    A node of volume V takes in ``V dG`` of fluid as its pressure rises by dp, G =
+    integral dp / beta_eff (:func:`~bopreport.hydraulics.aeration.compliance_integral`,
+    the law of the model's nodes, which count fluid by volume as the source does), so
+    ``G(p) sum V_i = sum V_i G(p_i)``: with a constant modulus the volume-weighted mean
+    pressure. G increases with p: the root lies between the smallest and largest p_i.
+    """
+    ps = [p for _, p in parts]
+    lo, hi = min(ps), max(ps)
+    if lo == hi:
+        return lo
+
+    def G(p: float) -> float:
+        return float(compliance_integral(p, beta, air))
+
+    volume = sum(V for V, _ in parts)
+    target = sum(V * G(p) for V, p in parts) / volume
+    # bisection (G is monotone) to 1e-12 of the pressure scale: about 60 halvings
+    tol = 1.0e-12 * max(abs(lo), abs(hi), 1.0e5)
+    while True:
+        mid = 0.5 * (lo + hi)
+        if hi - lo <= tol:
+            return mid
+        if G(mid) < target:
+            lo = mid
+        else:
+            hi = mid

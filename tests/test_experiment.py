@@ -1,0 +1,321 @@
+"""Steps and start states (bopreport.simulation.experiment, .state).
+
+A one-step experiment is today's scenario, bit for bit. A close-open-close of the
+thesis ram (scenario 1, free ram) on one accumulator bank: each step starts from the
+state the last one left, and the bank between steps is the gas law's for the fluid
+drawn, derived here from the workbook's bank (precharge, charge, bottles) with the
+ideal-gas polytropic law or CoolProp, not with the tool's gas code.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from bopreport.errors import SimulationError
+from bopreport.hydraulics.aeration import effective_bulk_modulus
+from bopreport.parameters import Parameters
+from bopreport.simulation.experiment import (
+    Experiment,
+    ExperimentResult,
+    Step,
+    run_experiment,
+    scenario_experiment,
+)
+from bopreport.simulation.model import Model
+from bopreport.simulation.results import Result
+from bopreport.simulation.solver import simulate
+from bopreport.simulation.state import State, mixed_pressure
+from bopreport.workbook.validate import load_parameters
+from tests.conftest import THESIS, make_edited
+
+# Units, from their definitions (independent of the tool's constants)
+PSI = 0.45359237 * 9.80665 / 0.0254**2  # lbf / in^2 [Pa]
+GAL = 231.0 * 0.0254**3  # US gallon [m^3]
+P_ATM = 101325.0  # the gauge reference of the workbook's pressures [Pa]
+GAMMA = 1.4  # nitrogen as an ideal diatomic gas: cp / cv = 7/5
+
+# The bank of the test workbook (Supply sheet edits below), as the test's own numbers
+PRECHARGE, CHARGE = 1000.0 * PSI, 3000.0 * PSI  # gauge [Pa]
+BOTTLE = 10.0 * GAL  # gas volume of one bottle [m^3]
+T0 = 293.15  # precharge and charge temperature, 20 degC [K]
+# The thesis ram (table 4-2): piston 0.3 m, stroke 0.5 m, one operator, no tail rod
+STROKE = 0.5
+SWEPT_CLOSE = math.pi / 4.0 * 0.3**2 * STROKE  # close chamber's swept volume [m^3]
+
+CLOSE_OPEN_CLOSE = Experiment(
+    [Step("shear ram", "close"), Step("shear ram", "open"), Step("shear ram", "close")],
+    name="close-open-close",
+)
+
+
+def bank_workbook(folder: Path, bottles: int, gas_model: str) -> Parameters:
+    """The thesis case fed from an accumulator bank instead of its ideal 1500 psi
+    regulated supply (the regulator stays at 1500 psi, fed by the bank)."""
+    supply = {
+        "supply_mode": "accumulator",
+        "accumulator_precharge_pressure": (PRECHARGE / PSI, "psi"),
+        "accumulator_charge_pressure": (CHARGE / PSI, "psi"),
+        "bottle_volume": (BOTTLE / GAL, "gal"),
+        "bottle_count": bottles,
+        "gas_model": gas_model,
+        "precharge_temperature": (T0 - 273.15, "degC"),
+    }
+    path = make_edited(folder, {"Supply": supply}, name=f"bank_{bottles}_{gas_model}.xlsx")
+    return load_parameters(path).parameters
+
+
+def gas_law(bottles: int, gas_model: str, drawn: float) -> tuple[float, float]:
+    """Gauge pressure [Pa] and temperature [K] of the bank after ``drawn`` [m^3] left it:
+    precharged to PRECHARGE in N BOTTLE of gas at T0, pumped up isothermally (slowly)
+    to CHARGE, then expanded adiabatically (reversibly: no time for heat exchange in a
+    few seconds) by the fluid drawn."""
+    V0 = bottles * BOTTLE
+    p0, p1 = PRECHARGE + P_ATM, CHARGE + P_ATM
+    if gas_model == "adiabatic":  # ideal gas: p V = m R T, p V^gamma const
+        V1 = V0 * p0 / p1  # Boyle at T0
+        V = V1 + drawn
+        return p1 * (V1 / V) ** GAMMA - P_ATM, T0 * (V1 / V) ** (GAMMA - 1.0)
+    from CoolProp.CoolProp import PropsSI  # real nitrogen, Span et al. (2000)
+
+    mass = V0 * PropsSI("Dmass", "P", p0, "T", T0, "Nitrogen")
+    V1 = mass / PropsSI("Dmass", "P", p1, "T", T0, "Nitrogen")
+    s1 = PropsSI("Smass", "P", p1, "T", T0, "Nitrogen")
+    rho = mass / (V1 + drawn)
+    p = PropsSI("P", "Dmass", rho, "Smass", s1, "Nitrogen")
+    return p - P_ATM, PropsSI("T", "Dmass", rho, "Smass", s1, "Nitrogen")
+
+
+# The bank's pressure: the ideal law is evaluated in closed form by the tool too (only
+# rounding differs: 1e-9 is a million times the double's 1e-16 and far below any
+# physical meaning); the real gas is a monotone cubic fit of CoolProp within about 1e-6
+# (tests/test_gas.py), so 1e-5 of the absolute pressure.
+GAS_TOLERANCE = {"adiabatic": 1e-9, "real_adiabatic": 1e-5}
+# 10 bottles: the bank falls below the 1500 psi set point after the close and runs down
+# in the third step. 27 bottles (the surface example's bank): it stays above it.
+CASES = [(10, "adiabatic"), (27, "adiabatic"), (10, "real_adiabatic")]
+
+
+@pytest.fixture(scope="module")
+def thesis() -> Parameters:
+    return load_parameters(THESIS).parameters
+
+
+@pytest.fixture(scope="module", params=CASES, ids=[f"{n}_{g}" for n, g in CASES])
+def sequence(request, tmp_path_factory) -> tuple[int, str, Parameters, ExperimentResult]:
+    bottles, gas_model = request.param
+    params = bank_workbook(tmp_path_factory.mktemp("bank"), bottles, gas_model)
+    return bottles, gas_model, params, run_experiment(params, CLOSE_OPEN_CLOSE)
+
+
+def start_of(result: Result, name: str) -> pytest.approx:
+    """The series' value at the step's start, to compare with a state: the output grid
+    is the integrator's interpolant, which gives its initial state back to rounding."""
+    return pytest.approx(float(result.series[name][0]), rel=1e-12, abs=1e-15)
+
+
+def assert_same_result(a: Result, b: Result) -> None:
+    """Every field equal, the arrays bit for bit; only the wall time may differ."""
+    for f in dataclasses.fields(Result):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if f.name == "t":
+            assert np.array_equal(x, y)
+        elif f.name == "series":
+            assert x.keys() == y.keys()
+            for k in x:
+                assert np.array_equal(x[k], y[k]), k
+        elif f.name == "solver":
+            assert {**x, "wall_time_s": 0} == {**y, "wall_time_s": 0}
+        else:
+            assert x == y, f.name
+
+
+# ----------------------------------------------------------------- one-step experiments
+
+
+@pytest.mark.parametrize("scenario", ["scenario_1", "scenario_2", "opening"])
+def test_one_step_experiment_is_todays_scenario(thesis, scenario):
+    today = simulate(thesis, scenario)  # from rest: the golden results pin this run
+    ex = run_experiment(thesis, scenario_experiment(scenario))
+    assert len(ex.steps) == 1 and ex.steps[0].start is None
+    assert ex.steps[0].step.scenario.id == scenario
+    assert_same_result(ex.steps[0].result, today)
+    assert ex.end == today.end_state
+
+
+# ----------------------------------------------------------------- close-open-close
+
+
+def test_the_opening_starts_from_the_closed_state_and_the_bank_it_left(sequence):
+    bottles, gas_model, _, ex = sequence
+    close, opening, _ = ex.steps
+    assert close.reached and opening.reached
+    end = close.end
+    assert opening.start is end
+    r = opening.result
+    # the ram where the close left it (at its closed stop), the chambers' pressures
+    assert end.x >= STROKE * (1.0 - 1e-4)  # closed: within 1e-4 of the stroke
+    assert end.x == start_of(r, "x") and end.v == start_of(r, "v")
+    assert end.p_close_chamber == start_of(r, "p_close_chamber")
+    assert end.p_open_chamber == start_of(r, "p_open_chamber")
+    assert end.delivered == start_of(r, "V_delivered") and end.delivered == close.fluid_drawn
+    # the bank before the opening is the gas law's for the fluid the close drew
+    p, T = gas_law(bottles, gas_model, close.fluid_drawn)
+    tol = GAS_TOLERANCE[gas_model]
+    assert end.bank.fluid_drawn == close.fluid_drawn
+    assert end.bank.gas_pressure + P_ATM == pytest.approx(p + P_ATM, rel=tol)
+    assert r.series["p_bank"][0] + P_ATM == pytest.approx(p + P_ATM, rel=tol)
+    assert end.bank.gas_temperature == pytest.approx(T, rel=tol)
+    assert p < CHARGE and T < T0  # it did draw: the gas expanded and cooled
+    # the close drew at least the close chamber's swept volume (continuity)
+    assert close.fluid_drawn > SWEPT_CLOSE
+
+
+def test_the_second_close_starts_from_the_opened_state_and_is_no_faster(sequence):
+    bottles, gas_model, params, ex = sequence
+    first, opening, second = ex.steps
+    assert second.start is opening.end
+    assert opening.end.x == start_of(second.result, "x") and opening.end.x <= STROKE * 1e-4
+    assert second.result.series["p_bank"][0] < first.result.series["p_bank"][0]
+    assert first.result.closed and second.result.closed
+    assert second.result.closing_time >= first.result.closing_time
+    # Sealing needs the close chamber at the seal pressure, which the bank can hold only
+    # if its own pressure is above it (the regulator only reduces; the thesis close
+    # line rises, so the static head takes some more). The second close draws at least
+    # the swept volume, so by its end of stroke the bank is at most
+    p_after, _ = gas_law(bottles, gas_model, opening.end.delivered + SWEPT_CLOSE)
+    if p_after < first.result.seal_pressure:  # 10 bottles: the bank has run down
+        assert bottles == 10
+        assert not second.reached and ex.first_unmet == 2
+    else:  # 27 bottles: the regulator holds its set point all through
+        assert bottles == 27 and second.reached and ex.first_unmet is None
+    # the bank stays above the set point all through with 27 bottles (derived)
+    p_end, _ = gas_law(bottles, gas_model, ex.fluid_drawn)
+    assert (p_end > params.supply.regulator_pressure) == (bottles == 27)
+
+
+def test_fluid_drawn_is_the_sum_of_the_steps_and_the_integral_of_the_supply_flow(sequence):
+    _, _, params, ex = sequence
+    total = 0.0
+    for i, step in enumerate(ex.steps):
+        series = step.result.series
+        before = 0.0 if i == 0 else ex.steps[i - 1].end.delivered
+        assert before == start_of(step.result, "V_delivered")  # the bank's account goes on
+        assert start_of(step.result, "V_chamber_in") == 0.0  # the chamber's is per step
+        # the supply line's flow integrated over the step: the solver integrates the
+        # same flow into V_src to its rtol (1e-4); the trapezoid on the output grid adds
+        # about 1e-5 (measured): 10 x rtol
+        flow = float(np.trapezoid(series["Q_supply"], step.result.t))
+        assert flow == pytest.approx(step.fluid_drawn, rel=10 * params.solver.rtol)
+        total += step.fluid_drawn
+    assert ex.fluid_drawn == pytest.approx(total, rel=1e-12)
+    assert ex.end.bank.fluid_drawn == ex.fluid_drawn
+    times = [s.command_time for s in ex.steps]
+    assert times == [0.0, ex.steps[0].duration, ex.steps[0].duration + ex.steps[1].duration]
+
+
+def test_a_sequence_is_the_separate_runs_with_the_state_handed_on(sequence):
+    _, _, params, ex = sequence
+    opening = simulate(params, "opening", start=ex.steps[0].end)
+    assert_same_result(opening, ex.steps[1].result)
+
+
+# ----------------------------------------------------------------- the state record
+
+
+def test_the_record_names_lines_physically_in_either_operation(sequence):
+    _, _, params, ex = sequence
+    end = ex.steps[0].end  # a closed state
+    close = Model(params, "scenario_1", end)
+    # the same operation again: the record's slots are the close's own, exactly
+    assert State.from_model(close, close.y0) == end
+    # an opening: its pressurised line b is the open line and carries flow toward the
+    # open chamber, against the open line's nominal direction (chamber -> vent); its
+    # return line c is the close line, flowing from the close chamber (against supply
+    # -> chamber)
+    opening = Model(params, "opening", end)
+    y = opening.y0
+    assert opening.state_names[opening.iQb] == "Q_b" and y[opening.iQb] == -end.Q_open
+    assert y[opening.iQc] == -end.Q_close
+    back = State.from_model(opening, y)
+    for name in ("x", "v", "p_close_chamber", "p_open_chamber", "Q_close", "Q_open"):
+        assert getattr(back, name) == getattr(end, name), name
+    assert back.Q_supply == end.Q_supply and back.Q_vent == end.Q_vent
+    assert back.delivered == end.delivered and back.bank == end.bank
+    # the SPM valve switched: the supply line now meets the open line (node U), the
+    # close line the vent line (node D), each node at the pressure of the fluid its
+    # halves held
+    assert end.p_spm_open < back.p_spm_open == back.p_spm_supply < end.p_spm_supply
+    assert end.p_spm_vent < back.p_spm_close == back.p_spm_vent < end.p_spm_close
+
+
+def test_a_start_state_must_fit_the_circuit(sequence, thesis):
+    bottles, gas_model, params, ex = sequence
+    end = ex.steps[0].end
+    with pytest.raises(SimulationError, match="accumulator bank"):
+        simulate(thesis, "opening", start=end)  # regulated: no bank
+    if bottles == 10 and gas_model == "adiabatic":
+        other = dataclasses.replace(
+            params, supply=dataclasses.replace(params.supply, bottle_count=27)
+        )
+        with pytest.raises(SimulationError, match="another bank"):
+            simulate(other, "opening", start=end)
+        segmented = dataclasses.replace(
+            params, solver=dataclasses.replace(params.solver, line_segments=4)
+        )
+        with pytest.raises(SimulationError, match="lumped line model"):
+            simulate(segmented, "opening", start=end)
+
+
+def test_steps_and_experiments_refuse_what_is_not_built():
+    with pytest.raises(ValueError, match="not built"):
+        Step("ram", "open", until="sealed")
+    with pytest.raises(ValueError, match="only a close"):
+        Step("ram", "open", drill_pipe=True)
+    with pytest.raises(ValueError, match="several functions"):
+        Experiment([Step("upper ram", "close"), Step("lower ram", "close")])
+    with pytest.raises(ValueError, match="at least one"):
+        Experiment([])
+    assert Step("ram", "close").until == "sealed" and Step("ram", "open").until == "opened"
+
+
+# ----------------------------------------------------------------- the valve switch
+
+
+def test_mixed_pressure_without_air_is_the_volume_weighted_mean():
+    # constant beta: a node of volume V takes in V dp / beta as its pressure rises by
+    # dp, so sum V_i (p' - p_i) / beta = 0
+    beta = 1.83e9
+    parts = ((0.49, 12.0e6), (0.20, 0.0), (0.05, -0.05e6))
+    mean = sum(V * p for V, p in parts) / sum(V for V, _ in parts)
+    assert mixed_pressure(parts, beta, 0.0) == pytest.approx(mean, rel=1e-11)
+    assert mixed_pressure(((0.3, 5.0e6), (0.4, 5.0e6)), beta, 0.0) == 5.0e6
+
+
+@pytest.mark.parametrize("air", [1e-3, 1e-2])
+def test_mixed_pressure_with_air_holds_the_fluid(air):
+    # each volume takes in V_i int_{p_i}^{p'} dp / beta_eff (the model's node law
+    # dp/dt = beta_eff / V q); the node keeps the fluid: the sum is zero
+    beta = 1.83e9
+    parts = ((0.49, 10.3e6), (0.49, -0.05e6), (0.01, 0.2e6))
+    pm = mixed_pressure(parts, beta, air)
+
+    def inv(p: float) -> float:
+        return 1.0 / effective_bulk_modulus(p, beta, air)[0]
+
+    taken = sum(V * quad(inv, p, pm, epsabs=0.0, epsrel=1e-12, limit=200)[0] for V, p in parts)
+    # The closed-form G of the mixing regularises P near vacuum as beta_eff does (P ->
+    # (P + sqrt(P^2 + eps^2)) / 2, eps = 1 kPa), which leaves dG/dp short of 1/beta_eff
+    # by about eps^2 / (4 P^2): over p > P_min that is at most, per unit volume,
+    # eps^2 / (4 beta P_min) + eps^2 c / (12 P_min^3), c = air x P_atm
+    eps, P_min, c = 1.0e3, -0.05e6 + P_ATM, air * P_ATM
+    bound = sum(V for V, _ in parts) * (eps**2 / (4 * beta * P_min) + eps**2 * c / (12 * P_min**3))
+    assert abs(taken) <= bound
+    # air is compliant at low pressure: the vented halves take in more than
+    # constant-modulus liquid would, so the node ends lower
+    assert pm < mixed_pressure(parts, beta, 0.0)
