@@ -167,8 +167,8 @@ class State:
             ("a LuGre friction state", self.z is not None, model.iz >= 0),
         ):
             if here != there:
-                has = ("has", "has none") if here else ("has none", "has")
-                raise ValueError(f"the start state {has[0]} of {what}; the model {has[1]}")
+                state, model_has = ("has", "lacks") if here else ("lacks", "has")
+                raise ValueError(f"the start state {state} {what}, the model {model_has} it")
         if self.bank is not None and model.bank is not None:
             p = model.bank.pressure(self.delivered)[0]
             if not math.isclose(p, self.bank.gas_pressure, rel_tol=1e-9, abs_tol=1.0):
