@@ -332,7 +332,7 @@ COMPONENTS = [
     ("open", "Elbow (long radius 90, threaded)", 4, 0.7, None, D_STACK, "fitting"),
     ("open", "Shuttle valve", 1, 2, None, 2 * IN, "fitting"),
     ("open", "Pod stab / receptacle", 1, 1.0, None, D_POD, "fitting"),
-    ("open", "SPM valve (open, venting)", 1, 17, None, 2 * IN, "fitting"),
+    ("open", "SPM valve (open, venting)", 1, 17, None, 2 * IN, "spm_valve"),
     ("vent", "Exit to sea", 1, 1.0, None, D_POD, "fitting"),
 ]
 COMPONENT_NOTES = [

@@ -306,7 +306,7 @@ COMPONENTS = [
     ("open", "Entrance from the open chamber (square edged)", 1, 0.5, None, HOSE_1IN, "fitting"),
     ("open", "Union / hose end (threaded)", 2, 0.08, None, HOSE_1IN, "fitting"),
     ("open", "Elbow (regular 90, threaded)", 2, 1.5, None, SCH80_1IN, "fitting"),
-    ("open", "4-way valve, open port to vent", 1, 10, None, SCH80_1IN, "fitting"),
+    ("open", "4-way valve, open port to vent", 1, 10, None, SCH80_1IN, "spm_valve"),
     ("vent", "Elbow (regular 90, threaded)", 1, 1.5, None, SCH80_125, "fitting"),
     ("vent", "Exit into the reservoir", 1, 1.0, None, SCH80_125, "fitting"),
 ]

@@ -397,21 +397,30 @@ def component_on_piped_line(c: Context) -> list[Issue]:
     ]
 
 
-def spm_valve_on_close_line(c: Context) -> list[Issue]:
+def spm_valve_on_function_lines(c: Context) -> list[Issue]:
+    """The close line carries the SPM valve's ramp in a close and the open line in an
+    opening (simulation/lines.py: the pressurised line's spm_valve loss ramps). A line
+    without one lets fluid flow the moment the operation starts, before the valve has
+    shifted: the opening of the shipped surface example was 17 % fast that way."""
     rows = _component_rows(c)
     if not c.tables["Components"].present or _piped_lines(c) is None:
         return []
-    if any(row["line"] == "close" and row.get("role") == "spm_valve" for row, _ in rows):
-        return []
-    return [
-        Issue(
-            "warning",
-            "no component on the close line has role spm_valve: the SPM opening ramp then "
-            "has no loss to act on and the valve opens instantly",
-            "Components",
-            None,
+    out = []
+    for line, operation in (("close", "closing"), ("open", "opening")):
+        if any(row["line"] == line and row.get("role") == "spm_valve" for row, _ in rows):
+            continue
+        out.append(
+            Issue(
+                "warning",
+                f"no component on the {line} line has role spm_valve: in the {operation} the "
+                "SPM opening ramp then has no loss to act on, the valve opens instantly and "
+                f"the {operation} time is understated; mark the {line} port of the SPM valve "
+                "spm_valve",
+                "Components",
+                None,
+            )
         )
-    ]
+    return out
 
 
 # --------------------------------------------------------------------------- issue 13
@@ -478,7 +487,7 @@ RULES: tuple[Rule, ...] = (
     heads_do_not_drive_the_ram,
     loss_coefficient_or_cv,
     component_on_piped_line,
-    spm_valve_on_close_line,
+    spm_valve_on_function_lines,
     functions_rows,
     # issue 12.6 / 13: the OEM's figures against the geometry, the EB 702 D constants
     *oem.RULES,
