@@ -11,7 +11,14 @@ from tests.conftest import THESIS
 
 
 @pytest.mark.parametrize(
-    "address", ["tcp://10.0.0.5:8786", "10.0.0.5:8786", "tls://sched.example:8786", "[::1]:8786"]
+    "address",
+    [
+        "tcp://10.0.0.5:8786",
+        "10.0.0.5:8786",
+        "tls://sched.example:8786",
+        "[::1]:8786",
+        "inproc://10.0.0.5/1234/1",  # LocalCluster(processes=False), tests/test_uncertainty.py
+    ],
 )
 def test_a_dask_address_is_accepted(address):
     assert executors.check_scheduler(f" {address} ") == address

@@ -75,7 +75,7 @@ def test_the_synthetic_trace_is_read_past_its_line_of_origin():
         ("time [s],close_pressure [psi]\n0,10\n1,nan\n", "row 3: close_pressure 'nan' is not a"),
         ("time [s],close_pressure [psi]\n0,10\n1,-inf\n", "row 3: close_pressure '-inf' is not"),
         # one quoted field over the csv module's 131,072-character field limit
-        ("time [s],close_pressure [psi]\n0,\"" + "1" * 140_000 + "\"\n", "row 2: not a CSV row"),
+        ('time [s],close_pressure [psi]\n0,"' + "1" * 140_000 + '"\n', "row 2: not a CSV row"),
     ],
 )
 def test_a_bad_trace_is_an_error_naming_file_and_row(tmp_path, text, says):

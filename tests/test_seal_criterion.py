@@ -52,8 +52,9 @@ def _crossing(r, level: float) -> float:
 def test_a_bank_that_runs_dry_does_not_seal_and_fails(edited) -> None:
     """Boyle: 11 gal at 3000 psi over a 1000 psi precharge stores 11 (1 - 1014.7/3014.7)
     = 7.30 gal = 27.6 L, less than the 35.3 L the 0.3 m x 0.5 m piston sweeps: the bank
-    empties before the close ends. Sealing needs 0.9 x 1500 psi = 1350 psi at the
-    chamber (the set point, no head), which an empty bank cannot hold."""
+    empties before the close ends, and the ram stops short of full stroke (the fluid
+    compressed in the lines cannot make up 7.7 L). Sealing needs 0.9 x 1500 psi =
+    1350 psi at the chamber (the set point, no head), which an empty bank cannot hold."""
     params = load_parameters(edited(ONE_BOTTLE)).parameters
     _no_head(params)
     stored = 11 * (1 - (1000 + 14.696) / (3000 + 14.696)) * 3.785411784e-3
@@ -62,14 +63,14 @@ def test_a_bank_that_runs_dry_does_not_seal_and_fails(edited) -> None:
     r = simulate(params, "scenario_1")
     assert r.seal_pressure == pytest.approx(0.9 * 1500 * PSI, rel=1e-12)
     assert r.seal_basis == "set_point_fraction"
-    assert r.seal_time is None
-    assert "the bank fell to" in r.message and "by the end of stroke" in r.message
-    assert "sealing needs 9.31 MPa (1,350 psi) at the chamber" in r.message
-    assert "cannot hold the seal pressure" in r.message
+    assert r.seal_time is None and r.closing_time is None and not r.closed
+    assert r.message.startswith("does not close: the ram stopped at")
+    assert "the bank has run down to" in r.message and "-0.000" not in r.message
+    assert f"it has delivered all {stored * 1e3:.1f} L it holds above its precharge" in r.message
     applicable, _ = governing_limits(params)
     checks = time_checks(params, applicable, {"scenario_1": r})
     assert checks and not any(c.passed for c in checks)
-    assert all("the bank fell to" in c.message for c in checks)
+    assert all("the bank has run down" in c.message for c in checks)
 
 
 def test_a_regulated_supply_is_unchanged(thesis_xlsx) -> None:

@@ -144,10 +144,11 @@ def test_a_pipe_to_shear_makes_the_close_slower():
     assert r2.closed, r2.message
     assert r2.closing_time > r1.closing_time
     assert r2.drill_pipe and r2.scenario == "scenario_2"
-    # the pipe's resistance peaks at its distortion-energy force, 355 kN (simcases)
-    assert r2.peaks["peak_shear_force"] == pytest.approx(
-        75e3 * PSI * math.pi / 4 * (2.375**2 - 1.815**2) * 0.0254**2 / math.sqrt(3), rel=1e-3
-    )
+    # the pipe's resistance peaks at its distortion-energy force, 355 kN (simcases); the
+    # peak is read off the sampled series, which lies at or below the profile's true peak
+    # (by about 0.1 % at the output grid's spacing)
+    peak = 75e3 * PSI * math.pi / 4 * (2.375**2 - 1.815**2) * 0.0254**2 / math.sqrt(3)
+    assert peak * (1 - 3e-3) <= r2.peaks["peak_shear_force"] <= peak * (1 + 1e-9)
     names = [e.name for e in r2.events]
     assert names.index("contact") < names.index("severed") < names.index("closed")
 

@@ -135,7 +135,8 @@ def test_static_chamber_pressures_hold_the_columns():
     # minus the supply line's own rise of 40 m (the close line rises 10 m more).
     from bopreport.simulation.model import Model
 
-    m = Model(case({"open": 30.0, "vent": 20.0, "supply": 40.0, "close": 10.0}), "scenario_1")
+    params = case({"open": 30.0, "vent": 20.0, "supply": 40.0, "close": 10.0})
+    m = Model(params, "scenario_1")
     names = m.state_names
     # static pressures at the chambers with no flow: the source less the rise of the
     # supply and close lines (50 m), the vent plus the rise of the return lines (50 m)
@@ -144,5 +145,14 @@ def test_static_chamber_pressures_hold_the_columns():
     assert p_R == pytest.approx(900 * 9.80665 * 50.0, rel=1e-12)
     assert m.y0[names.index("p_C")] == pytest.approx(900 * 9.80665 * 50.0, rel=1e-12)
     assert m.y0[names.index("p_O")] == pytest.approx(900 * 9.80665 * 50.0, rel=1e-12)
-    assert m.y0[names.index("p_U")] == pytest.approx(P_SRC - 900 * 9.80665 * 40.0, rel=1e-12)
+    # U joins half the supply line, at the source less its 40 m rise, and half the close
+    # line, vented at the SPM valve (the vent's 20 m column); with no air the modulus is
+    # constant, so the node holds their fluid at the volume-weighted mean pressure
+    half = [
+        0.5 * sum(math.pi / 4 * seg.inner_diameter**2 * seg.length for seg in line.segments)
+        for line in (params.circuit.supply, params.circuit.close)
+    ]
+    p_supply, p_vented = P_SRC - 900 * 9.80665 * 40.0, 900 * 9.80665 * 20.0
+    expected = (half[0] * p_supply + half[1] * p_vented) / (half[0] + half[1])
+    assert m.y0[names.index("p_U")] == pytest.approx(expected, rel=1e-12)
     assert m.y0[names.index("p_D")] == pytest.approx(900 * 9.80665 * 20.0, rel=1e-12)

@@ -121,6 +121,11 @@ def _no_seal(end: RunEnd) -> str:
     return text
 
 
+def _mpa(p: float) -> str:
+    """[Pa] as MPa to 3 places, never '-0.000' (a bank run dry reads a hair below 0)."""
+    return f"{round(p / 1e6, 3) + 0.0:.3f}"
+
+
 def _stall_message(m: Model, end: RunEnd, qs: dict[str, float]) -> str:
     S = m.S
     x_end = float(end.y_final[0])
@@ -147,13 +152,25 @@ def _stall_message(m: Model, end: RunEnd, qs: dict[str, float]) -> str:
     p_req = qs["required_regulator_pressure"]
     action = "close" if m.closing else "open"
     if end.stalled_at is not None or p_req > p_src:
-        return (
+        text = (
             f"does not {action}: the ram stopped {where}. Moving it needs "
             f"{other / 1e3:.1f} kN{each} against break-away friction, well pressure and "
-            f"back-pressure, {p_req / 1e6:.3f} MPa at the regulator (quasi-static, thesis "
-            f"eq. 48); the supply gives {p_src / 1e6:.3f} MPa, short by "
-            f"{(p_req - p_src) / 1e6:.3f} MPa ({(other - Y) / 1e3:.1f} kN)"
+            f"back-pressure, {_mpa(p_req)} MPa at the regulator (quasi-static, thesis "
+            f"eq. 48); the supply gives {_mpa(p_src)} MPa, short by "
+            f"{_mpa(p_req - p_src)} MPa ({(other - Y) / 1e3:.1f} kN)"
         )
+        if m.bank is not None:
+            drawn = float(end.y_final[m.iVs])
+            p_bank = m.bank.pressure(drawn)[0]
+            if p_bank - m.reg_drop < p_req:  # the bank, not the set point, stopped it
+                usable = m.bank.V0 - m.bank.V1  # the liquid it holds above its precharge
+                how = (
+                    f"it has delivered all {usable * 1e3:.1f} L it holds above its precharge"
+                    if drawn >= usable
+                    else f"after delivering {drawn * 1e3:.1f} L"
+                )
+                text += f"; the bank has run down to {_mpa(p_bank)} MPa: {how}"
+        return text
     return (
         f"not {verb} within {end.horizon:.0f} s: the ram reached {where}, moving at "
         f"{abs(v_end) * 1e3:.2f} mm/s; the static force suffices "

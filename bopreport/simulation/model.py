@@ -56,7 +56,7 @@ from bopreport.parameters import Parameters
 from bopreport.simulation.lines import LINE_IMPEDANCE, Lines, face_impedance
 from bopreport.simulation.requirement import ambient_pressures, break_away_force
 from bopreport.simulation.scenarios import Scenario, get_scenario
-from bopreport.simulation.state import State
+from bopreport.simulation.state import State, mixed_pressure
 
 # End stop: penetration under the largest force the circuit can produce, as a fraction
 # of the stroke. 1e-4 x 0.5 m = 50 um: stiff enough that the closed position is exact
@@ -263,6 +263,10 @@ class Model:
         self.VC0 = N * cyl.dead_volume_close + Vclose_line2  # V_C = VC0 + N Ac x
         # V_O = VO0 - N Ao x
         self.VO0 = N * (cyl.dead_volume_open + self.Ao * self.S) + Vopen_line2
+        # U holds half the supply line and half the pressurised line (VU_b), which is
+        # vented at rest: _initial_state starts U at the pressure that holds both halves'
+        # fluid, so filling that half is drawn from the source like the rest of the line
+        self.VU_b = Vb2 if self.la else 0.0
         self.VU = 0.5 * self.la.volume + Vb2 if self.la else 0.0
         self.VD = 0.5 * self.ld.volume + Vc2 if self.ld else 0.0
         for name, V_end, A in (
@@ -378,10 +382,14 @@ class Model:
         p_chamber = pR0
         y[2] = y[3] = p_chamber
         p_src0, _ = self.source_pressure(0.0)
+        p_vented = self.p_vent + self.rhog * self.dz_d  # at the SPM valve, vented through it
         if self.ipU >= 0:
-            y[self.ipU] = p_src0 - self.rhog * self.dz_a
+            # the supply's half of U at the source pressure, the pressurised line's half
+            # vented (docs/model.md, "Rest as a start state")
+            supply = (self.VU - self.VU_b, p_src0 - self.rhog * self.dz_a)
+            y[self.ipU] = mixed_pressure((supply, (self.VU_b, p_vented)), self.beta, self.air)
         if self.ipD >= 0:
-            y[self.ipD] = self.p_vent + self.rhog * self.dz_d
+            y[self.ipD] = p_vented
         # Ram at its start stop, in force equilibrium on it when pushed into it.
         F = self.pressure_force(p_chamber, p_chamber) - self.p_well * self.Ar
         k, d = self.k_stop, self.stop_delta

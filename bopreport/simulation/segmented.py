@@ -110,6 +110,7 @@ class SegmentedModel(Model):
         self.VC0 = N * cyl.dead_volume_close + C_half
         self.VO0 = N * (cyl.dead_volume_open + self.Ao * self.S) + O_half
         self.WC, self.WO = (self.W_P, self.W_R) if closing else (self.W_R, self.W_P)
+        self.VU_b = 0.5 * b[0].volume if a else 0.0  # the pressurised line's part of U
         self.VU = 0.5 * a[-1].volume + 0.5 * b[0].volume if a else 0.0
         self.WU = 0.5 * a[-1].wall + 0.5 * b[0].wall if a else 0.0
         self.VD = 0.5 * c[-1].volume + 0.5 * d[0].volume if d else 0.0

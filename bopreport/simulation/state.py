@@ -245,15 +245,11 @@ def mixed_pressure(parts: tuple[tuple[float, float], ...], beta: float, air: flo
     def G(p: float) -> float:
         return float(compliance_integral(p, beta, air))
 
+    from scipy.optimize import brentq  # here: the report imports this module, not scipy
+
     volume = sum(V for V, _ in parts)
     target = sum(V * G(p) for V, p in parts) / volume
-    # bisection (G is monotone) to 1e-12 of the pressure scale: about 60 halvings
+    # G is monotone, so the root is bracketed by the extreme pressures: Brent's method to
+    # 1e-12 of the pressure scale
     tol = 1.0e-12 * max(abs(lo), abs(hi), 1.0e5)
-    while True:
-        mid = 0.5 * (lo + hi)
-        if hi - lo <= tol:
-            return mid
-        if G(mid) < target:
-            lo = mid
-        else:
-            hi = mid
+    return float(brentq(lambda p: G(p) - target, lo, hi, xtol=tol))

@@ -44,10 +44,14 @@ class LazyExecutor(concurrent.futures.Executor):
                 self.client.close()
 
 
-# Dask's address schemes (distributed.comm: the registered backends); inproc is one
-# process's own cluster, which a command line cannot reach
+# Dask's address schemes with a host and port (distributed.comm: the registered backends)
 SCHEMES = ("tcp", "tls", "ucx", "ws", "wss")
-_ADDRESS = re.compile(r"^(?:(?P<scheme>[a-z]+)://)?(?P<host>\[[0-9a-fA-F:.]+\]|[^\s:/\[\]]+):(?P<port>\d{1,5})/?$")
+# a cluster inside this process (LocalCluster(processes=False): tests, embedding); its
+# address names no port
+IN_PROCESS = "inproc://"
+_ADDRESS = re.compile(
+    r"^(?:(?P<scheme>[a-z]+)://)?(?P<host>\[[0-9a-fA-F:.]+\]|[^\s:/\[\]]+):(?P<port>\d{1,5})/?$"
+)
 
 
 def usable_cpus() -> int:
@@ -71,6 +75,8 @@ def check_scheduler(address: str) -> str:
     """``address`` if it reads as a Dask scheduler address (``tcp://host:8786``, or
     ``host:8786``); InputError before any work otherwise (Dask itself says so only on the
     first sample, after the scenarios have run)."""
+    if address.strip().startswith(IN_PROCESS):
+        return address.strip()
     m = _ADDRESS.match(address.strip())
     scheme = (m.group("scheme") or "tcp") if m else ""
     if not m or scheme not in SCHEMES or not 0 < int(m.group("port")) < 65536:
