@@ -87,6 +87,13 @@ class SimulationError(BopReportError):
     exit_code = EXIT_SIMULATION
 
 
+class SolverFault(SimulationError):
+    """An unexpected exception inside a solve: a fault of the integrator's code path (a
+    changed scipy or numba internal, a numba compile error), not of the input. Its
+    message names the solver, the code path and the library versions. A study does not
+    count it as one failed sample: it stops the study as it stops a build (exit 3)."""
+
+
 class OutputError(BopReportError):
     """The output could not be written: a read-only or missing folder, a full disk, a
     file in the way, a folder name that would leave the output folder.

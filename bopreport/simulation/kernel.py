@@ -28,6 +28,7 @@ import numpy as np
 from bopreport.constants import P_ATM
 from bopreport.hydraulics.aeration import REGULARISATION
 from bopreport.hydraulics.friction import _K, LAMINAR_RE, TURBULENT_RE
+from bopreport.simulation import _scipy_fast
 from bopreport.simulation.model import Model
 
 # Float constants of one model, by position in the packed array F.
@@ -80,23 +81,9 @@ def cached() -> bool:
     """numba is installed and its disk cache holds every compiled entry point (rhs, jac,
     and the lean solve's rhs_counted, jac_counted, margin, event_step) for this source and
     this CPU, so that the first use loads them (about 0.5 s) instead of
-    compiling (15-90 s and 250 MB). Reads numba's cache index without compiling; any
-    surprise in numba's internals counts as not cached."""
-    try:
-        from numba.core.caching import FunctionCache
-        from numba.core.registry import cpu_target
-    except ImportError:
-        return False
-    try:
-        magic = cpu_target.target_context.codegen().magic_tuple()
-        for fn in (globals()[name] for name in ENTRY_POINTS):
-            py_func = getattr(fn, "py_func", fn)  # a dispatcher once compiled
-            index = FunctionCache(py_func)._cache_file._load_index()
-            if not any(key[1] == magic for key in index):
-                return False
-    except Exception:  # private API: a numba that changed it loses the shortcut only
-        return False
-    return True
+    compiling (15-90 s and 250 MB). Reads numba's cache index without compiling (numba's
+    internals, fenced in _scipy_fast); any surprise in them counts as not cached."""
+    return _scipy_fast.numba_cached([globals()[name] for name in ENTRY_POINTS])
 
 
 def supports(model: Model) -> bool:

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from bopreport.simulation import kernel
+from bopreport.simulation import _scipy_fast, kernel
 from bopreport.simulation.model import Model
 
 # solver._Run's event names -> the compiled margin of that kind
@@ -40,15 +40,11 @@ KINDS = {
 
 
 def _entry(fn: Any, args: tuple) -> Callable:
-    """The machine-code entry of the compiled ``fn`` for these arguments' types
-    (compiled, or loaded from numba's cache, if need be). Calling it skips the
-    dispatcher's type resolution, about 0.5 us a call; the arrays passed later must
-    have these types, which holds here: every array is this module's own, and y is
-    float64, 1-d, contiguous (scipy's state and LSODA's callback both give that)."""
-    import numba
-
-    entry = fn.compile(tuple(numba.typeof(a) for a in args))
-    return entry if callable(entry) else fn
+    """The machine-code entry of the compiled ``fn`` for these arguments' types (numba's
+    internals, fenced in _scipy_fast). The arrays passed later must have these types,
+    which holds here: every array is this module's own, and y is float64, 1-d,
+    contiguous (scipy's state and LSODA's callback both give that)."""
+    return _scipy_fast.entry_point(fn, args)
 
 
 class KernelRun:
@@ -89,7 +85,7 @@ class KernelRun:
         self.rhs, self.jac = functions  # kernel.compiled_functions(model)
 
     def event(self, name: str, terminal: bool, direction: float) -> Callable:
-        """The event function ``name`` (solver._Run's), compiled, for solve_ivp."""
+        """The event function ``name`` (solver._Run's), compiled, as solve_ivp takes it."""
         F, Ix, L, _, B = self.arrays
         fn, kind = self._margin, KINDS[name]
 
@@ -150,11 +146,7 @@ class LsodaBudget:
         """Give an LSODA solver the compiled RHS (counted) and Jacobian directly, with
         their arrays as the callback's extra arguments. LSODA's C wrapper copies what
         they return, so one output array each serves every call."""
-        ode = solver._lsoda_solver
-        # the C wrapper passes f_params to both (scipy 1.17); jac_params the same, in
-        # case another version passes those
-        ode.f, ode.jac = self._rhs, self._jac
-        ode.f_params = ode.jac_params = self._args
+        _scipy_fast.install_lsoda(solver, self._rhs, self._jac, self._args)
 
     def check_clock(self) -> None:
         """The wall-time budget, once a step (``_Counter`` reads it every 64 calls)."""

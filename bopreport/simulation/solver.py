@@ -25,9 +25,9 @@ from collections.abc import Callable
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from bopreport.errors import SimulationError
+from bopreport.errors import SimulationError, SolverFault
 from bopreport.parameters import Parameters
-from bopreport.simulation import credit, diagnostics, kernel_solve, stepper
+from bopreport.simulation import _scipy_fast, credit, diagnostics, kernel_solve, stepper
 from bopreport.simulation.diagnostics import EVENT_TEXT, RunEnd
 from bopreport.simulation.kernel import BudgetExceeded, SoftLimitExceeded, compiled_functions
 from bopreport.simulation.model import Model
@@ -187,40 +187,84 @@ def _integrate(
     soft = FALLBACK_RHS if method != FALLBACK_METHOD else None
     # a fixed close-chamber pressure (issue 11.1), never one that follows the supply
     seal = seal_criterion(model.params) if model.closing else None
-    compiled = _kernel_run(model, seal, kernel)
-    wall0 = time.perf_counter()  # the budgets start after the kernel's first compile
-    rhs, jac = (model.rhs, model.jac) if compiled is None else (compiled.rhs, compiled.jac)
-    counter: _Counter | kernel_solve.LsodaBudget
-    if compiled is not None and method == "LSODA":
-        counter = kernel_solve.LsodaBudget(
-            compiled, settings.max_rhs_evaluations, settings.max_wall_time, soft
-        )
-    else:
-        counter = _Counter(rhs, settings.max_rhs_evaluations, settings.max_wall_time, soft)
-    run = _Run(model, sc, counter, settings.rtol, atol, method, jac, lean, compiled, seal)
+    # the lean solve steps on scipy internals (fenced in _scipy_fast) when they are as
+    # checked, else with the public solve_ivp: the same steps and events either way
+    unfit = _fast_path_unavailable() if lean else None
+    # what ran, for a fault's message: the kernel while it compiles, then what it gave
+    path = "compiled kernel (numba), compiling" if kernel else _path(lean and unfit is None)
+    run: _Run | None = None
     try:
+        compiled = _kernel_run(model, seal, kernel)
+        wall0 = time.perf_counter()  # the budgets start after the kernel's first compile
+        rhs, jac = (model.rhs, model.jac) if compiled is None else (compiled.rhs, compiled.jac)
+        where = "compiled kernel (numba)" if compiled is not None else "Python model"
+        path = f"{_path(lean and unfit is None)}, {where}"
+        counter: _Counter | kernel_solve.LsodaBudget
+        if compiled is not None and method == "LSODA" and lean and unfit is None:
+            counter = kernel_solve.LsodaBudget(
+                compiled, settings.max_rhs_evaluations, settings.max_wall_time, soft
+            )
+        else:
+            counter = _Counter(rhs, settings.max_rhs_evaluations, settings.max_wall_time, soft)
+        run = _Run(model, sc, counter, settings.rtol, atol, method, jac, lean, compiled, seal)
+        run.fast_unavailable = unfit
         try:
-            run.integrate(horizon)
-        except (_Fallback, SoftLimitExceeded):
-            spent = counter.n
-            counter = _Counter(
-                rhs,
-                max(settings.max_rhs_evaluations - spent, 1),
-                settings.max_wall_time - (time.perf_counter() - wall0),
-            )
-            run = _Run(
-                model, sc, counter, settings.rtol, atol, FALLBACK_METHOD, jac, lean, compiled, seal
-            )
-            run.fallback = (method, spent)
-            run.integrate(horizon)
-    except (_BudgetExceeded, BudgetExceeded) as exc:
-        # the compiled counter raises without a text: its only reason is the call count
-        reason = str(exc) or f"more than {counter.max_calls} right-hand-side evaluations"
-        raise SimulationError(
-            f"{sc.id}: simulation abandoned at t = {counter.t_last:.4g} s after {reason}"
-            f" ({counter.n} right-hand-side evaluations)"
-        ) from None
+            try:
+                run.integrate(horizon)
+            except (_Fallback, SoftLimitExceeded):
+                spent = counter.n
+                counter = _Counter(
+                    rhs,
+                    max(settings.max_rhs_evaluations - spent, 1),
+                    settings.max_wall_time - (time.perf_counter() - wall0),
+                )
+                run = _Run(
+                    model, sc, counter, settings.rtol, atol, FALLBACK_METHOD, jac, lean,
+                    compiled, seal,
+                )  # fmt: skip
+                run.fast_unavailable = unfit
+                run.fallback = (method, spent)
+                run.integrate(horizon)
+        except (_BudgetExceeded, BudgetExceeded) as exc:
+            # the compiled counter raises without a text: its only reason is the call count
+            reason = str(exc) or f"more than {counter.max_calls} right-hand-side evaluations"
+            raise SimulationError(
+                f"{sc.id}: simulation abandoned at t = {counter.t_last:.4g} s after {reason}"
+                f" ({counter.n} right-hand-side evaluations)"
+            ) from None
+    except SimulationError:
+        raise
+    except Exception as exc:
+        # not the model's or the input's doing: a fault in the integrator's code path
+        # (a changed scipy or numba internal, a numba compile error), said as such
+        raise SolverFault(_fault(sc.id, run.method if run else method, path, exc)) from exc
     return run
+
+
+def _fast_path_unavailable() -> str | None:
+    """Why the lean solve's fast path (scipy internals) cannot run, or None."""
+    return _scipy_fast.unavailable()
+
+
+def _path(fast: bool) -> str:
+    """The code that steps the integrator, as the solver record names it."""
+    return "stepper on scipy internals (_scipy_fast)" if fast else "scipy solve_ivp"
+
+
+def _fault(scenario: str, method: str, path: str, exc: Exception) -> str:
+    """The message of an unexpected exception inside a solve."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        versions = f"scipy {version('scipy')}, numba {version('numba')}"
+    except PackageNotFoundError:
+        versions = f"scipy {version('scipy')}, no numba"
+    return (
+        f"{scenario}: the {method} solver ({path}; {versions}) stopped on an unexpected "
+        f"{type(exc).__name__}: {exc}. This is a fault of the solver's code or of the "
+        "installed libraries, not of the input: rerun with --debug for the traceback "
+        "and report it"
+    )
 
 
 def _kernel_run(
@@ -277,6 +321,8 @@ class _Run:
         self.atol = atol
         self.method = method
         self.fallback: tuple[str, int] | None = None  # (first method, its RHS calls)
+        # why the lean solve cannot step on scipy internals (_scipy_fast), or None
+        self.fast_unavailable: str | None = None
         self.segments: list[tuple[float, float, object]] = []  # (t0, t1, OdeSolution)
         self.events: list[Event] = []
         self.njev = 0
@@ -308,7 +354,7 @@ class _Run:
         # issue 14: the lean solve steps with stepper.integrate (solve_ivp's loop, the
         # same steps and events bit for bit, without its per-step numpy bookkeeping)
         kw = {}
-        if self.lean:
+        if self.lean and self.fast_unavailable is None:
             ivp: Callable = stepper.integrate
             if self.compiled is not None and events:
                 kw["event_step"] = self.compiled.event_step(events)
@@ -534,6 +580,10 @@ class _Run:
             # the first method, when it crawled and the run restarted with Radau
             "fallback_from": self.fallback[0] if self.fallback else None,
             "fallback_rhs": self.fallback[1] if self.fallback else 0,
+            # the code that integrated (the lean solve's fast path, or solve_ivp), and
+            # why not the fast path when the lean solve could not take it
+            "path": _path(self.lean and self.fast_unavailable is None),
+            "fast_path_unavailable": self.fast_unavailable,
             "wall_time_s": time.perf_counter() - wall0,
         }
 

@@ -11,12 +11,13 @@ own ``handle_events``, brentq on the step's interpolant) and the same interpolan
 the steps, the event times and the end state are those of ``solve_ivp`` bit for bit
 (tests/test_fast_solve.py, on the three shipped examples). Only the intermediate states
 are not kept: the studies read the event times, the end state and, for the shear
-credit, the interpolants.
+credit, the interpolants. The scipy internals this needs (the event handling, LSODA's
+inlined step) are fenced in :mod:`bopreport.simulation._scipy_fast`; the solver calls
+:func:`integrate` only when that module's check passed, and ``solve_ivp`` otherwise.
 """
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -24,9 +25,7 @@ from typing import Any
 import numpy as np
 from scipy.integrate import BDF, LSODA, OdeSolution, Radau
 
-# scipy's own event handling (root by brentq on the step's interpolant; terminal events
-# sorted by root), so that the event times are solve_ivp's; pinned by the bit-for-bit test
-from scipy.integrate._ivp.ivp import handle_events, prepare_events
+from bopreport.simulation import _scipy_fast as fast
 
 _METHODS = {"LSODA": LSODA, "BDF": BDF, "Radau": Radau}
 _MESSAGES = {
@@ -62,57 +61,6 @@ def _active(g: Sequence[float], g_new: Sequence[float], direction: Sequence[floa
     ]
 
 
-def _lsoda_step(solver: LSODA, check_clock: Callable[[], None]) -> Callable[[], str | None]:
-    """``solver.step`` for scipy's LSODA in one Python frame: ``OdeSolver.step``,
-    ``LSODA._step_impl`` and ``ode``'s ``lsoda.run`` inlined, i.e. the same call of the
-    C routine with the same arguments and the same attributes set after it (pinned by
-    tests/test_fast_solve.py, bit for bit). The first step, a step at the end and a
-    failed call go through scipy's own code. ``check_clock`` after each step."""
-    ode = solver._lsoda_solver
-    integ = ode._integrator
-    runner, call_args = integ.runner, integ.call_args
-    rtol, atol, _, _, rwork, iwork, jt = call_args
-    f, jac, f_params, jac_params = ode.f, ode.jac, ode.f_params, ode.jac_params
-    sd, si = integ.state_doubles, integ.state_ints
-    t_bound, direction, n = solver.t_bound, solver.direction, solver.n
-
-    started = []
-
-    def step() -> str | None:
-        if not started or solver.status != "running" or solver.t == t_bound or not n:
-            started.append(True)
-            message = solver.step()
-            check_clock()
-            return message
-        t = solver.t
-        y1, t1, istate = runner(
-            f, ode._y, ode.t, t_bound, rtol, atol, 5, call_args[3], rwork, iwork,
-            jac, jt, f_params, 1, jac_params, sd, si,
-        )  # fmt: skip
-        integ.istate = istate
-        if istate < 0:  # as lsoda.run and LSODA._step_impl report it
-            msg = integ.messages.get(istate, f"Unexpected istate={istate:d}")
-            warnings.warn(f"lsoda: {msg}", stacklevel=2)
-            integ.success = 0
-            ode._y, ode.t = y1, t1
-            solver.status = "failed"
-            return "Unexpected istate in LSODA."
-        call_args[3] = 2
-        integ.istate = 2
-        integ.success = 1
-        ode._y, ode.t = y1, t1
-        solver.t = t1
-        solver.y = y1.copy()
-        solver.njev = solver.nlu = iwork[12]
-        solver.t_old = t
-        if direction * (t1 - t_bound) >= 0:
-            solver.status = "finished"
-        check_clock()
-        return None
-
-    return step
-
-
 def integrate(
     fun: Callable,
     t_span: tuple[float, float],
@@ -136,17 +84,20 @@ def integrate(
     method LSODA) gives the solver the compiled RHS and Jacobian directly and checks
     the wall clock once a step.
     """
+    # scipy's own event handling (root by brentq on the step's interpolant; terminal
+    # events sorted by root) and LSODA's step: private, fenced in _scipy_fast, which
+    # the caller has checked (_scipy_fast.unavailable() is None)
     t0, tf = map(float, t_span)
     solver = _METHODS[method](fun, t0, y0, tf, vectorized=False, jac=jac, rtol=rtol, atol=atol)
     step = solver.step
     if lsoda is not None:
         lsoda.install(solver)
         nfev0 = lsoda.n
-        step = _lsoda_step(solver, lsoda.check_clock)
+        step = fast.lsoda_step(solver, lsoda.check_clock)
     ts: list[float] = [t0]
     y_last: Any = y0
     interpolants: list[Any] = []
-    evs, max_events, direction = prepare_events(events) if events else ((), None, np.zeros(0))
+    evs, max_events, direction = fast.prepare_events(events) if events else ((), None, np.zeros(0))
     dirs = direction.tolist()
     event_count = np.zeros(len(evs))
     if event_step is not None:
@@ -181,7 +132,7 @@ def integrate(
                 if sol is None:
                     sol = solver.dense_output()
                 event_count[active] += 1
-                root_indices, roots, terminate = handle_events(
+                root_indices, roots, terminate = fast.handle_events(
                     sol, evs, active, event_count, max_events, t_old, t
                 )
                 for e, te in zip(root_indices, roots, strict=True):

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from bopreport.errors import SimulationError
+from bopreport.errors import SimulationError, SolverFault
 from bopreport.outcome import MeasurementsResult, RunComparison, TraceOverlay
 from bopreport.parameters import MeasuredRun, Parameters, Trace
 from bopreport.simulation.results import Result
@@ -122,6 +122,8 @@ def compare(
     for run in runs:
         try:
             out.append(comparison(params, run, simulate_run(params, run, t_end)))
+        except SolverFault:
+            raise  # the solver's code failed, not this run: stop the build
         except SimulationError as exc:
             out.append(comparison(params, run, None, exc.message))
     return tuple(out)

@@ -87,7 +87,7 @@ class RegulatorRuns:
                     kernel=self.kernel,
                 )
             except SimulationError as exc:
-                raise SimulationError(
+                raise type(exc)(  # a SolverFault stays one
                     f"{exc.message} (in the {purpose}, at a regulator pressure of "
                     f"{pressure / PSI:.0f} psi)"
                 ) from None

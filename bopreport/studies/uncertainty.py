@@ -27,7 +27,7 @@ from typing import Any, Literal
 import numpy as np
 
 from bopreport.compliance.checks import check_time, final_verdict
-from bopreport.errors import SimulationError
+from bopreport.errors import SimulationError, SolverFault
 from bopreport.outcome import (
     AccumulatorCheck,
     Exceedance,
@@ -103,6 +103,8 @@ def simulate_rows(
             try:
                 r = simulate_times(sample, sid, t_end=t_end, kernel=kernel)
                 per.append((r.closing_time, r.seal_time, r.termination, ""))
+            except SolverFault:
+                raise  # the solver's code failed, not this sample: stop the study
             except SimulationError as exc:
                 per.append((None, None, "failed", exc.message))
         out.append(per)
