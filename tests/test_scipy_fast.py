@@ -143,6 +143,7 @@ def test_the_fallback_gives_the_fast_paths_times(book, params, sid, monkeypatch)
     assert _without_path(public) == _without_path(fast)
 
 
+@pytest.mark.kernel  # compiles the kernel the first time (1-2 min)
 def test_the_fallback_on_the_compiled_kernel_gives_the_fast_paths_times(monkeypatch) -> None:
     pytest.importorskip("numba")
     for _, params, sid in _cases(("thesis_case", "subsea_18_3_4_15k")):

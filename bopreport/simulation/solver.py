@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal, overload
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -52,12 +54,29 @@ FALLBACK_RHS = 6000
 FALLBACK_METHOD = "Radau"
 
 
-class _Fallback(Exception):
-    pass
+# One pair of control exceptions, the compiled kernel's (its machine code raises them,
+# so they are defined there): SoftLimitExceeded restarts the run with Radau (a multistep
+# method crawled past FALLBACK_RHS, or failed), BudgetExceeded abandons it
+# (SimulationError). _Counter raises the same two.
 
 
-class _BudgetExceeded(Exception):
-    pass
+@dataclass(frozen=True)
+class _Stepping:
+    """How one run integrates, chosen once by :func:`_integrate` from :func:`solve`'s
+    options: the mode as data that _Run reads, not flags it combines."""
+
+    lean: bool = False  # no settling tail; interpolants kept only for the shear credit
+    fast: bool = False  # stepper on scipy internals (_scipy_fast), else solve_ivp
+    compiled: kernel_solve.KernelRun | None = None  # compiled event margins (lean only)
+    unavailable: str | None = None  # why not fast, when lean
+
+    @property
+    def path(self) -> str:
+        """The code that steps the integrator, as the solver record names it."""
+        return _path(self.fast)
+
+
+FULL = _Stepping()  # simulate(): solve_ivp, every interpolant, the settling tail
 
 
 class _Counter:
@@ -78,11 +97,11 @@ class _Counter:
         self.n += 1
         self.t_last = t
         if self.n > self.max_calls:
-            raise _BudgetExceeded(f"more than {self.max_calls} right-hand-side evaluations")
+            raise BudgetExceeded(f"more than {self.max_calls} right-hand-side evaluations")
         if self.soft_limit is not None and self.n > self.soft_limit:
-            raise _Fallback
+            raise SoftLimitExceeded
         if not self.n & 63 and time.perf_counter() > self.deadline:
-            raise _BudgetExceeded(f"more than {self.max_wall:g} s of computing time")
+            raise BudgetExceeded(f"more than {self.max_wall:g} s of computing time")
         return self.fun(t, y)
 
 
@@ -97,14 +116,36 @@ def _event(fun: Callable, terminal: bool, direction: float) -> Callable:
     return event
 
 
-def simulate(
+@overload
+def solve(
+    params: Parameters,
+    scenario: str | Scenario = ...,
+    *,
+    t_end: float | None = ...,
+    lean: Literal[False] = ...,
+    kernel: Literal[False] = ...,
+    start: State | None = ...,
+) -> Result: ...
+@overload
+def solve(
+    params: Parameters,
+    scenario: str | Scenario = ...,
+    *,
+    t_end: float | None = ...,
+    lean: Literal[True],
+    kernel: bool = ...,
+    start: State | None = ...,
+) -> Times: ...
+def solve(
     params: Parameters,
     scenario: str | Scenario = SCENARIO_1,
     *,
     t_end: float | None = None,
+    lean: bool = False,
+    kernel: bool = False,
     start: State | None = None,
-) -> Result:
-    """Simulate one operation of the function and return its :class:`Result`.
+) -> Result | Times:
+    """Simulate one operation of the function: the one solve, its modes as options.
 
     Parameters
     ----------
@@ -116,20 +157,49 @@ def simulate(
     t_end : float, optional
         Time horizon [s]. Default ``SolverSettings.time_horizon``, else 135 s
         (3 x 45 s). A ram not closed by then is reported stalled.
+    lean : bool
+        False: the :class:`Result` with its output series, diagnostics and settling
+        tail (the build). True: the studies' solve, the same integration up to the last
+        event returning only the event times and the verdict (:class:`Times`): the
+        closing and seal times, the termination and the shear credit are those of the
+        full solve, bit for bit (tests/test_solver.py). It steps on scipy internals
+        (:mod:`bopreport.simulation._scipy_fast`) when their check passes, else with
+        ``solve_ivp``; ``solver["path"]`` says which.
+    kernel : bool
+        With ``lean``: the compiled right-hand side, Jacobian and event margins
+        (:mod:`bopreport.simulation.kernel`) where the model allows it and numba is
+        installed; otherwise the Python reference runs.
     start : State, optional
         The state the operation starts from (the end state of a previous step,
         :mod:`bopreport.simulation.experiment`); None: rest, as the scenarios start.
-        The run's own end state is ``Result.end_state``.
+        The run's own end state is ``Result.end_state``. The full solve only.
 
     Raises
     ------
     SimulationError
         The model cannot be built from the parameters (or from ``start``), the
-        integrator failed, or the evaluation or wall-time budget was spent.
+        integrator failed, or the evaluation or wall-time budget was spent;
+        :class:`~bopreport.errors.SolverFault` for an unexpected exception inside the
+        solve.
     """
+    if kernel and not lean:
+        raise ValueError("the compiled kernel runs the lean solve only (lean=True)")
+    if start is not None and lean:  # not yet checked against the full solve from a start
+        raise ValueError("a start state runs the full solve only (lean=False)")
     wall0 = time.perf_counter()
-    run = _integrate(params, scenario, t_end, lean=False, kernel=False, start=start)
-    return run.result(wall0)
+    run = _integrate(params, scenario, t_end, lean=lean, kernel=kernel, start=start)
+    return run.times(wall0) if lean else run.result(wall0)
+
+
+def simulate(
+    params: Parameters,
+    scenario: str | Scenario = SCENARIO_1,
+    *,
+    t_end: float | None = None,
+    start: State | None = None,
+) -> Result:
+    """:func:`solve` with its output series (the build's run): a :class:`Result`."""
+    return solve(params, scenario, t_end=t_end, start=start)
 
 
 def simulate_times(
@@ -139,17 +209,8 @@ def simulate_times(
     t_end: float | None = None,
     kernel: bool = False,
 ) -> Times:
-    """The lean solve of the studies: the same integration as :func:`simulate` up to the
-    last event, returning only the event times and the verdict (:class:`Times`).
-
-    No output series, no settling tail (it only feeds the plots), no diagnostics: the
-    closing and seal times, the termination and the shear credit are those
-    :func:`simulate` gives, bit for bit (tests/test_solver.py). ``kernel`` uses the
-    compiled right-hand side and Jacobian (:mod:`bopreport.simulation.kernel`) where the
-    model allows it and numba is installed; otherwise the Python reference runs.
-    """
-    wall0 = time.perf_counter()
-    return _integrate(params, scenario, t_end, lean=True, kernel=kernel).times(wall0)
+    """:func:`solve` lean (the studies' run): the event times and verdict, :class:`Times`."""
+    return solve(params, scenario, t_end=t_end, lean=True, kernel=kernel)
 
 
 def _integrate(
@@ -197,21 +258,25 @@ def _integrate(
         compiled = _kernel_run(model, seal, kernel)
         wall0 = time.perf_counter()  # the budgets start after the kernel's first compile
         rhs, jac = (model.rhs, model.jac) if compiled is None else (compiled.rhs, compiled.jac)
+        stepping = (
+            _Stepping(lean=True, fast=unfit is None, compiled=compiled, unavailable=unfit)
+            if lean
+            else FULL
+        )
         where = "compiled kernel (numba)" if compiled is not None else "Python model"
-        path = f"{_path(lean and unfit is None)}, {where}"
+        path = f"{stepping.path}, {where}"
         counter: _Counter | kernel_solve.LsodaBudget
-        if compiled is not None and method == "LSODA" and lean and unfit is None:
+        if compiled is not None and method == "LSODA" and stepping.fast:
             counter = kernel_solve.LsodaBudget(
                 compiled, settings.max_rhs_evaluations, settings.max_wall_time, soft
             )
         else:
             counter = _Counter(rhs, settings.max_rhs_evaluations, settings.max_wall_time, soft)
-        run = _Run(model, sc, counter, settings.rtol, atol, method, jac, lean, compiled, seal)
-        run.fast_unavailable = unfit
+        run = _Run(model, sc, counter, settings.rtol, atol, method, jac, stepping, seal)
         try:
             try:
                 run.integrate(horizon)
-            except (_Fallback, SoftLimitExceeded):
+            except SoftLimitExceeded:
                 spent = counter.n
                 counter = _Counter(
                     rhs,
@@ -219,13 +284,11 @@ def _integrate(
                     settings.max_wall_time - (time.perf_counter() - wall0),
                 )
                 run = _Run(
-                    model, sc, counter, settings.rtol, atol, FALLBACK_METHOD, jac, lean,
-                    compiled, seal,
-                )  # fmt: skip
-                run.fast_unavailable = unfit
+                    model, sc, counter, settings.rtol, atol, FALLBACK_METHOD, jac, stepping, seal
+                )
                 run.fallback = (method, spent)
                 run.integrate(horizon)
-        except (_BudgetExceeded, BudgetExceeded) as exc:
+        except BudgetExceeded as exc:
             # the compiled counter raises without a text: its only reason is the call count
             reason = str(exc) or f"more than {counter.max_calls} right-hand-side evaluations"
             raise SimulationError(
@@ -304,25 +367,22 @@ class _Run:
         atol: np.ndarray,
         method: str,
         jac: Callable | None = None,
-        lean: bool = False,
-        compiled: kernel_solve.KernelRun | None = None,
+        stepping: _Stepping = FULL,
         seal: SealCriterion | None = None,
     ):
         self.m = model
+        self.stepping = stepping
         # the compiled kernel's event margins (bit for bit these methods' own), and its
         # RHS handed to LSODA directly when fun is the compiled budget counter
-        self.compiled = compiled if lean else None
+        self.compiled = stepping.compiled
         self.lsoda = fun if isinstance(fun, kernel_solve.LsodaBudget) else None
         self.jac = jac or model.jac
-        self.lean = lean  # no settling tail (studies: only the event times are used)
         self.sc = scenario
         self.fun = fun
         self.rtol = rtol
         self.atol = atol
         self.method = method
         self.fallback: tuple[str, int] | None = None  # (first method, its RHS calls)
-        # why the lean solve cannot step on scipy internals (_scipy_fast), or None
-        self.fast_unavailable: str | None = None
         self.segments: list[tuple[float, float, object]] = []  # (t0, t1, OdeSolution)
         self.events: list[Event] = []
         self.njev = 0
@@ -354,7 +414,7 @@ class _Run:
         # issue 14: the lean solve steps with stepper.integrate (solve_ivp's loop, the
         # same steps and events bit for bit, without its per-step numpy bookkeeping)
         kw = {}
-        if self.lean and self.fast_unavailable is None:
+        if self.stepping.fast:
             ivp: Callable = stepper.integrate
             if self.compiled is not None and events:
                 kw["event_step"] = self.compiled.event_step(events)
@@ -374,14 +434,12 @@ class _Run:
                 events=events or None,
                 # the lean solve keeps the interpolants only where the shear credit
                 # reads them (contact to severing); event roots need none kept
-                dense_output=not self.lean or self.m.shear is not None,
+                dense_output=not self.stepping.lean or self.m.shear is not None,
                 **kw,
             )
-        except _BudgetExceeded:
-            raise
         except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
             if self.method != FALLBACK_METHOD:
-                raise _Fallback(str(exc)) from None
+                raise SoftLimitExceeded(str(exc)) from None
             raise SimulationError(
                 f"{self.sc.id}: the solver failed near t = {self.fun.t_last:.4g} s: {exc}"
             ) from None
@@ -390,7 +448,7 @@ class _Run:
                 # LSODA/BDF can fail where the fully implicit Radau still converges
                 # (e.g. "Unexpected istate in LSODA"): restart with Radau, as for a
                 # step-count blow-up, before reporting a failure.
-                raise _Fallback(sol.message)
+                raise SoftLimitExceeded(sol.message)
             raise SimulationError(
                 f"{self.sc.id}: the {self.method} solver failed at t = {sol.t[-1]:.4g} s:"
                 f" {sol.message}"
@@ -474,7 +532,7 @@ class _Run:
         t, y = self.t_final, self.y_final
         # --- settling tail, for the plots only: looser tolerance
         if (
-            not self.lean
+            not self.stepping.lean
             and self.closing_time is not None
             and self.settled_at is None
             and t < horizon
@@ -582,8 +640,8 @@ class _Run:
             "fallback_rhs": self.fallback[1] if self.fallback else 0,
             # the code that integrated (the lean solve's fast path, or solve_ivp), and
             # why not the fast path when the lean solve could not take it
-            "path": _path(self.lean and self.fast_unavailable is None),
-            "fast_path_unavailable": self.fast_unavailable,
+            "path": self.stepping.path,
+            "fast_path_unavailable": self.stepping.unavailable,
             "wall_time_s": time.perf_counter() - wall0,
         }
 
