@@ -2,8 +2,9 @@
 
 Expected values: the reference's own derivatives and closing times (the kernel evaluates
 the same equations in the same order, so agreement to round-off is the invariant); the
-closing time to 1e-9 relative is the issue's acceptance figure. The leaf correlations the
-kernel copies are held to the hydraulics functions they copy.
+closing time to 1e-9 relative is the acceptance figure of the compiled path. The leaf laws
+are not copied (both evaluate hydraulics.scalar): tests/test_kernel_laws.py checks them,
+with derived values, on both evaluators.
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ import math
 import numpy as np
 import pytest
 
-from bopreport.hydraulics import aeration, drag, friction
 from bopreport.parameters import Friction, SolverSettings
 from bopreport.simulation import kernel
 from bopreport.simulation.model import Model
@@ -37,23 +37,6 @@ CASES = {
         "scenario_1",
     ),
 }
-
-
-def test_the_copied_leaf_functions_equal_the_hydraulics_ones() -> None:
-    for t in np.linspace(-0.5, 1.5, 41):
-        assert kernel.smoothstep(t) == friction.smoothstep(t)
-    for Re in np.geomspace(2.5e3, 1e8, 40):
-        for eD in (0.0, 1e-4, 0.01):
-            assert kernel.colebrook(Re, eD) == friction.colebrook_explicit(Re, eD)
-            if Re < friction.TURBULENT_RE:
-                assert kernel.phi_Re(Re, eD) == friction.friction_factor_Re(Re, eD)
-    for p in np.linspace(-2e5, 5e7, 50):
-        for air in (0.0, 0.001, 0.05):
-            assert kernel.bulk(p, 1.5e9, air) == aeration.effective_bulk_modulus(p, 1.5e9, air)
-    for v in np.linspace(-2.0, 2.0, 41):
-        assert kernel.drag_force(v, 1200.0, 0.03, 0.05, 0.3) == drag.drag_force(
-            v, 1200.0, 0.03, 0.05, 0.3
-        )
 
 
 @pytest.mark.parametrize("name", CASES)

@@ -47,12 +47,21 @@ here).
 
 from __future__ import annotations
 
-import math
-
 from bopreport.constants import P_ATM
 from bopreport.hydraulics.correlation import Correlation, Range
+from bopreport.hydraulics.scalar import (  # the law, written once (scalar.py)
+    REGULARISATION,
+    effective_bulk_modulus,
+)
 
-REGULARISATION = 1.0e3  # eps [Pa] of the smooth positive part of the absolute pressure
+__all__ = [
+    "CAVITATION_PRESSURE",
+    "MERRITT",
+    "P_ATM",
+    "REGULARISATION",
+    "compliance_integral",
+    "effective_bulk_modulus",
+]
 CAVITATION_PRESSURE = 0.3e5  # [Pa absolute]: below this a node is reported as cavitating
 MERRITT = Correlation(
     "Merritt_1967",
@@ -63,40 +72,6 @@ MERRITT = Correlation(
     (Range("entrained air fraction", 0.0, 1.0),),
     "a fixed amount of free air: no release or absorption over the stroke",
 )
-
-
-def effective_bulk_modulus(p_gauge: float, beta: float, air_fraction: float) -> tuple[float, float]:
-    """Mixture bulk modulus [Pa] at gauge pressure p_gauge [Pa], and d beta_eff / dp.
-
-    Parameters
-    ----------
-    p_gauge : float
-        Pressure, gauge to the surface atmosphere [Pa]
-    beta : float
-        Bulk modulus of the liquid (as entered) [Pa]
-    air_fraction : float
-        Free air per unit liquid volume at atmospheric pressure, alpha [-]; 0 gives
-        the constant ``beta``
-
-    Returns
-    -------
-    beta_eff : float
-        [Pa]
-    dbeta_dp : float
-        [-]
-    """
-    if air_fraction <= 0.0:
-        return beta, 0.0
-    P = p_gauge + P_ATM
-    r = math.sqrt(P * P + REGULARISATION * REGULARISATION)
-    Pt = 0.5 * (P + r)
-    dPt = 0.5 * (1.0 + P / r)
-    c = air_fraction * P_ATM
-    num = Pt * (Pt + c)
-    den = Pt * Pt + c * beta
-    be = beta * num / den
-    dbe = beta * ((2.0 * Pt + c) * den - num * 2.0 * Pt) / (den * den) * dPt
-    return be, dbe
 
 
 def compliance_integral(p_gauge, beta: float, air_fraction: float):

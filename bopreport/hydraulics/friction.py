@@ -18,9 +18,28 @@ from __future__ import annotations
 import math
 
 from bopreport.hydraulics.correlation import Correlation, Range
+from bopreport.hydraulics.scalar import (  # the laws, written once (scalar.py)
+    LAMINAR_RE,
+    TURBULENT_RE,
+    colebrook_explicit,
+    friction_factor_Re,
+    smoothstep,
+)
 
-LAMINAR_RE = 2000.0  # below: f = 64/Re exactly [-]
-TURBULENT_RE = 4000.0  # above: Colebrook [-]
+__all__ = [
+    "COLEBROOK",
+    "HAGEN_POISEUILLE",
+    "LAMINAR_RE",
+    "TURBULENT_RE",
+    "colebrook_explicit",
+    "darcy_pressure_drop",
+    "friction_factor",
+    "friction_factor_Re",
+    "friction_factor_derivative",
+    "pipe_loss_coefficient",
+    "smoothstep",
+]
+
 COLEBROOK_RE_RANGE = (4.0e3, 1.0e8)  # validity of Colebrook (Moody chart range) [-]
 COLEBROOK_ED_RANGE = (0.0, 0.05)  # relative roughness range of the Moody chart [-]
 
@@ -39,114 +58,6 @@ COLEBROOK = Correlation(
     "J. Hydraulics Div. ASCE 102(5) 657-664",
     (Range("Re", *COLEBROOK_RE_RANGE), Range("relative roughness", *COLEBROOK_ED_RANGE)),
 )
-
-_LN10 = math.log(10.0)
-_K = 2.0 / _LN10  # d(2 log10 u)/du = _K / u
-
-
-def smoothstep(t: float) -> tuple[float, float]:
-    """C1 cubic step ``3 t^2 - 2 t^3`` clipped to [0, 1], and its derivative d/dt.
-
-    Zero slope at both ends, so a quantity blended with it is C1 if both branches are.
-    """
-    if t <= 0.0:
-        return 0.0, 0.0
-    if t >= 1.0:
-        return 1.0, 0.0
-    return t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t)
-
-
-def colebrook_explicit(Re: float, eD: float = 0.0) -> tuple[float, float]:
-    r"""Darcy friction factor from the Colebrook equation, explicit, and d f / d Re.
-
-    .. math::
-        \frac{1}{\sqrt{f}} = -2\log_{10}\left(\frac{\epsilon/D}{3.7}
-        + \frac{2.51}{Re\sqrt{f}}\right)
-
-    Solved for :math:`y = 1/\sqrt{f}` by two Newton steps started from the Swamee-Jain
-    (1976) approximation :math:`y_0 = -2\log_{10}(\epsilon/(3.7D) + 5.74 Re^{-0.9})`
-    (itself within about 1-3 % of Colebrook). Newton converges quadratically, so the
-    result is within about 1e-8 of the implicit solution over the stated range. The
-    derivative is the implicit-function derivative of the Colebrook equation,
-    :math:`dy/dRe = -F_{Re}/F_y`, consistent with the returned value to the same order.
-
-    Parameters
-    ----------
-    Re : float
-        Reynolds number, Re > 0 [-]
-    eD : float
-        Relative roughness epsilon/D [-]
-
-    Returns
-    -------
-    f : float
-        Darcy friction factor [-]
-    dfdRe : float
-        Derivative of f with respect to Re [-]
-
-    Notes
-    -----
-    Range: 4e3 <= Re <= 1e8, 0 <= eD <= 0.05 (Moody chart). Outside it the value is an
-    extrapolation; the simulation records a warning.
-
-    References
-    ----------
-    Colebrook, C. F. (1939). Turbulent flow in pipes, with particular reference to the
-    transition region between the smooth and rough pipe laws. J. ICE 11(4), 133-156.
-    Swamee, P. K., Jain, A. K. (1976). Explicit equations for pipe-flow problems.
-    J. Hydraulics Div. ASCE 102(5), 657-664.
-    """
-    a = eD / 3.7
-    b = 2.51 / Re
-    y = -2.0 * math.log10(a + 5.74 * Re**-0.9)
-    for _ in range(2):
-        u = a + b * y
-        F = y + 2.0 * math.log10(u)
-        Fy = 1.0 + _K * b / u
-        y -= F / Fy
-    u = a + b * y
-    Fy = 1.0 + _K * b / u
-    FRe = -_K * b * y / (Re * u)
-    dy = -FRe / Fy
-    f = 1.0 / (y * y)
-    return f, -2.0 * f / y * dy
-
-
-def friction_factor_Re(Re: float, eD: float = 0.0) -> tuple[float, float]:
-    r"""Product :math:`\phi = f\,Re` of the Darcy factor and Re, and :math:`d\phi/dRe`.
-
-    .. math::
-        \phi(Re) = (1 - w)\,64 + w\,Re\,f_{Colebrook}(Re),\quad
-        w = \mathrm{smoothstep}\left(\frac{Re - 2000}{4000 - 2000}\right)
-
-    Working with :math:`f Re` rather than f keeps the pipe loss regular at Q = 0:
-    :math:`\Delta p = \phi(Re)\,\mu L Q/(2 D^2 A)`, which is the Hagen-Poiseuille law
-    :math:`128\mu L Q/(\pi D^4)` for Re <= 2000 and has no 1/Re singularity.
-
-    Parameters
-    ----------
-    Re : float
-        Reynolds number, Re >= 0 [-]
-    eD : float
-        Relative roughness epsilon/D [-]
-
-    Returns
-    -------
-    phi : float
-        f Re [-]
-    dphi_dRe : float
-        Its derivative with respect to Re [-]
-    """
-    if Re <= LAMINAR_RE:
-        return 64.0, 0.0
-    fT, dfT = colebrook_explicit(Re, eD)
-    phiT = Re * fT
-    dphiT = fT + Re * dfT
-    if Re >= TURBULENT_RE:
-        return phiT, dphiT
-    w, dw = smoothstep((Re - LAMINAR_RE) / (TURBULENT_RE - LAMINAR_RE))
-    dw /= TURBULENT_RE - LAMINAR_RE
-    return (1.0 - w) * 64.0 + w * phiT, dw * (phiT - 64.0) + w * dphiT
 
 
 def friction_factor(Re: float, eD: float = 0.0) -> float:

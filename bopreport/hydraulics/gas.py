@@ -37,7 +37,7 @@ import numpy as np
 
 from bopreport.constants import P_ATM
 from bopreport.hydraulics.correlation import Correlation
-from bopreport.hydraulics.friction import smoothstep
+from bopreport.hydraulics.scalar import bank_gas_pressure_abs, bank_pressure
 
 NITROGEN_GAMMA = 1.4  # ratio of specific heats of nitrogen as an ideal diatomic gas [-]
 # The choices of Supply.gas_model; the workbook schema offers the same list (a test holds it).
@@ -274,8 +274,9 @@ def bank_from_supply(supply: BankSupply, temperature: float | None = None) -> Ba
 class BankCurve:
     """Gauge bank pressure as a function of the fluid volume delivered, p(V_d), for the ODE.
 
-    Built once per simulation from a :class:`Bank`; :meth:`pressure` is scalar
-    :mod:`math` code for the right-hand side and returns the derivative too. The ideal
+    Built once per simulation from a :class:`Bank`; :meth:`pressure` is the scalar law
+    :func:`~bopreport.hydraulics.scalar.bank_pressure` (which the compiled kernel
+    compiles) on this bank's constants, and returns the derivative too. The ideal
     models evaluate the bank's polytropic law in closed form; the real-gas models a PCHIP
     fit through ``grid`` exact points of :meth:`Bank.pressure_abs_at`.
     """
@@ -289,8 +290,16 @@ class BankCurve:
         self.real = bank.is_real_gas
         self.stored_volume = bank.stored_volume  # fluid in the bank at charge [m^3]
         self._dv_exhaust = EXHAUST_WIDTH * self.V0
+        # the fit's grid and coefficients (none for the ideal gas, whose law is closed-form)
+        self._u0, self._h, self._nint = 0.0, 1.0, 0
+        self._c3 = self._c2 = self._c1 = self._c0 = []
         if self.real:
             self._build_interpolant(grid)
+        # the arguments of the scalar laws after the volume, in their order
+        self._fit = (self.real, self._u0, self._h, self._nint)
+        self._fit += (self._c3, self._c2, self._c1, self._c0)
+        self._law = (self.V1, self.V0, self.p1_abs, self.n, self._dv_exhaust)
+        self._law += (bank.atmospheric_pressure, *self._fit)
 
     def _build_interpolant(self, grid: int) -> None:
         # From half the charged gas volume (back-flow into the bank in a transient)
@@ -306,40 +315,20 @@ class BankCurve:
         c = pp.c  # shape (4, grid-1), highest power first, local variable u - u_i
         self._c3, self._c2, self._c1, self._c0 = (c[k].tolist() for k in range(4))
 
-    def _lnp(self, u: float) -> tuple[float, float]:
-        i = int((u - self._u0) / self._h)
-        i = 0 if i < 0 else (self._nint - 1 if i >= self._nint else i)
-        s = u - (self._u0 + i * self._h)
-        c3, c2, c1, c0 = self._c3[i], self._c2[i], self._c1[i], self._c0[i]
-        return ((c3 * s + c2) * s + c1) * s + c0, (3.0 * c3 * s + 2.0 * c2) * s + c1
-
     def gas_pressure_abs(self, V: float) -> tuple[float, float]:
-        """Absolute gas pressure [Pa] at gas volume V [m^3], and dp/dV [Pa/m^3]."""
-        if not self.real:
-            p = self.p1_abs * (self.V1 / V) ** self.n  # polytropic_pressure, inline for the RHS
-            return p, -self.n * p / V
-        u = math.log(V)
-        lnp, dlnp = self._lnp(u)
-        p = math.exp(lnp)
-        return p, p * dlnp / V
+        """Absolute gas pressure [Pa] at gas volume V [m^3], and dp/dV [Pa/m^3]
+        (:func:`~bopreport.hydraulics.scalar.bank_gas_pressure_abs`)."""
+        return bank_gas_pressure_abs(V, self.V1, self.p1_abs, self.n, *self._fit)
 
     def pressure(self, V_d: float) -> tuple[float, float]:
-        """Gauge bank pressure [Pa] after delivering V_d [m^3], and its derivative.
+        """Gauge bank pressure [Pa] after delivering V_d [m^3], and its derivative
+        (:func:`~bopreport.hydraulics.scalar.bank_pressure`).
 
         Once the gas has expanded to V0 the bottles hold no fluid; the pressure then
         collapses to zero gauge over :data:`EXHAUST_WIDTH` x V0 (C1), so that the
         regulator output and the flow stop instead of the gas law running on.
         """
-        V = self.V1 + V_d
-        if V < 0.05 * self.V1:  # never reached physically; keeps the log finite
-            V = 0.05 * self.V1
-        p_abs, dp = self.gas_pressure_abs(V)
-        p = self.bank.gauge(p_abs)
-        if V <= self.V0:
-            return p, dp
-        w, dw = smoothstep((V - self.V0) / self._dv_exhaust)
-        dw /= self._dv_exhaust
-        return p * (1.0 - w), dp * (1.0 - w) - p * dw
+        return bank_pressure(V_d, *self._law)
 
 
 def bank_curve_from_supply(supply: BankSupply, temperature: float) -> BankCurve:

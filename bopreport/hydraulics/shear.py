@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 from bopreport.constants import INCH, LB_PER_FT, LBF, PSI
 from bopreport.hydraulics.correlation import Correlation
-from bopreport.hydraulics.friction import smoothstep
+from bopreport.hydraulics.scalar import shear_force, shear_max_ahead
 
 SHEAR_METHODS = (
     "distortion_energy",
@@ -251,23 +251,11 @@ class ShearProfile:
 
     def force(self, x: float) -> tuple[float, float]:
         """Resisting force [N] at ram position x [m], and dF/dx [N/m]."""
-        u = x - self.x_contact
-        if u <= 0.0 or u >= self.sever:
-            return 0.0, 0.0
-        if u <= self.rise:
-            s, ds = smoothstep(u / self.rise)
-            return self.peak * s, self.peak * ds / self.rise
-        span = self.sever - self.rise
-        s, ds = smoothstep((u - self.rise) / span)
-        return self.peak * (1.0 - s), -self.peak * ds / span
+        return shear_force(x, self.x_contact, self.peak, self.rise, self.sever)
 
     def max_ahead(self, x: float) -> float:
         """Largest resisting force between x and the end of the profile [N]."""
-        if x - self.x_contact >= self.sever:
-            return 0.0
-        if x - self.x_contact <= self.rise:
-            return self.peak
-        return self.force(x)[0]
+        return shear_max_ahead(x, self.x_contact, self.peak, self.rise, self.sever)
 
 
 # --------------------------------------------------------------------------- issue 13

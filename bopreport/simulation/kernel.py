@@ -4,8 +4,26 @@
 that documents each term. This module packs one model's constants into arrays and
 evaluates the same equations, in the same order, in machine code (numba, cached on
 disk): about 3 us a call instead of 23 us (RHS) and 44 us (Jacobian) in Python.
-tests/test_kernel.py holds both to the same derivatives and to the same closing time
-within 1e-9.
+
+The leaf laws are not here: they are :mod:`bopreport.hydraulics.scalar`, written once,
+which the Python model calls as they are and this module compiles
+(:func:`~bopreport.hydraulics.scalar.compiled`); what is written here is the assembly
+over the packed arrays (the flows of the four line positions, the chambers, the force
+balance, the Jacobian's rows) and the event margins of the lean solve. One suite of
+derived values runs on both evaluators of the laws (tests/test_kernel_laws.py);
+tests/test_kernel.py holds the compiled assembly to the Python one (derivatives to
+1e-12, closing times to 1e-9), tests/test_kernel_events.py the margins and whole solves
+bit for bit.
+
+Why the Python RHS and Jacobian are not this assembly run uncompiled (one code): on the
+thesis case, scenario 1, the same 50 states, ``benchmarks/bench_assembly.py`` (median
+of 5-7 alternated runs of 2000 calls, the model's own code the baseline of the same
+run; four runs on a loaded 2-core machine) puts the uncompiled assembly at 2.6-3.6 x
+the time of ``Model.rhs`` and 2.6-3.0 x that of ``Model.jac``: scalar indexing of the
+packed NumPy arrays (F[BETA]) and the per-call arrays (np.zeros((4, n))) cost Python far
+more than attribute reads and lists do, and ``simulate`` (the build's every solve) runs
+that code thousands of times a solve. So the assembly stays twice, in the form each
+evaluator runs fast, and tests/test_kernel.py holds the two together; the laws are once.
 
 It covers the default lumped model (one rigid column per line) with Coulomb or
 Stribeck friction, entrained air, drag, the shear profile and a regulated or bank-fed
@@ -13,21 +31,38 @@ supply. Anything else (LuGre friction, a subclass of Model such as the segmented
 gets None from :func:`compiled_functions`, and the solver runs the Python reference.
 numba is optional (``pip install 'bopreport[fast]'``): without it, None as well.
 
-The leaf correlations are the hydraulics functions themselves, compiled
-(``numba.njit(smoothstep)``...); only the loops that call them are written here again.
+numba's disk cache is invalidated by a change of the file that defines a cached
+function, not by a change of the functions it calls (their machine code is linked into
+the caller's cache entry). So the cached entry points carry :data:`SOURCE_KEY`, a hash
+of every source file this module compiles (:data:`SOURCES`), in their qualified names,
+by which numba names their cache entries: an edit of any of those files gives new
+entries (compiled afresh) and leaves the old ones unread (tests/test_kernel_cache.py).
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from bopreport.constants import P_ATM
-from bopreport.hydraulics.aeration import REGULARISATION
-from bopreport.hydraulics.friction import _K, LAMINAR_RE, TURBULENT_RE
+from bopreport.hydraulics import scalar
+from bopreport.hydraulics.scalar import (  # compiled by _functions(), then bound here
+    bank_pressure,
+    coulomb_friction,
+    drag_force,
+    effective_bulk_modulus,
+    end_stops,
+    line_flow,
+    regulator_outlet,
+    shear_force,
+    shear_max_ahead,
+    smoothstep,
+    stribeck_friction,
+)
 from bopreport.simulation.model import Model
 
 # Float constants of one model, by position in the packed array F.
@@ -172,174 +207,20 @@ def pack(model: Model) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, 
 
 
 # ---------------------------------------------------------------------------------------
-# The kernel: plain Python until _functions() compiles it (each name below is replaced by
-# its numba dispatcher, callees first, so that the compiled functions call each other).
-# The leaf correlations are copies of the hydraulics functions named in each docstring
-# (numba's disk cache is invalidated by this file only: a compiled function imported
-# from another module would go stale when that module changes); tests/test_kernel.py
-# holds each equal to its original.
-
-
-def smoothstep(t):
-    """hydraulics.friction.smoothstep"""
-    if t <= 0.0:
-        return 0.0, 0.0
-    if t >= 1.0:
-        return 1.0, 0.0
-    return t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t)
-
-
-def colebrook(Re, eD):
-    """hydraulics.friction.colebrook_explicit"""
-    a = eD / 3.7
-    b = 2.51 / Re
-    y = -2.0 * math.log10(a + 5.74 * Re**-0.9)
-    for _ in range(2):
-        u = a + b * y
-        Fv = y + 2.0 * math.log10(u)
-        Fy = 1.0 + _K * b / u
-        y -= Fv / Fy
-    u = a + b * y
-    Fy = 1.0 + _K * b / u
-    FRe = -_K * b * y / (Re * u)
-    dy = -FRe / Fy
-    f = 1.0 / (y * y)
-    return f, -2.0 * f / y * dy
-
-
-def bulk(p_gauge, beta, air_fraction):
-    """hydraulics.aeration.effective_bulk_modulus"""
-    if air_fraction <= 0.0:
-        return beta, 0.0
-    P = p_gauge + P_ATM
-    r = math.sqrt(P * P + REGULARISATION * REGULARISATION)
-    Pt = 0.5 * (P + r)
-    dPt = 0.5 * (1.0 + P / r)
-    c = air_fraction * P_ATM
-    num = Pt * (Pt + c)
-    den = Pt * Pt + c * beta
-    be = beta * num / den
-    dbe = beta * ((2.0 * Pt + c) * den - num * 2.0 * Pt) / (den * den) * dPt
-    return be, dbe
-
-
-def drag_force(v, density, viscosity, area, length):
-    """hydraulics.drag.drag_force"""
-    if area <= 0.0:
-        return 0.0, 0.0
-    av = abs(v)
-    c_lin = 12.0 * viscosity * area / length
-    if av == 0.0:
-        return 0.0, c_lin
-    kRe = density * length / viscosity
-    Re = kRe * av
-    p = Re**0.6459
-    F1 = c_lin * v * (1.0 + 0.1806 * p)
-    dF1 = c_lin * (1.0 + 0.1806 * 1.6459 * p)
-    r = Re / (Re + 6880.95)
-    dr = 6880.95 / ((Re + 6880.95) * (Re + 6880.95)) * kRe
-    c_q = 0.5 * 0.4251 * density * area
-    F2 = c_q * v * av * r
-    dF2 = c_q * (2.0 * av * r + av * av * dr)
-    return F1 + F2, dF1 + dF2
-
-
-def phi_Re(Re, eD):
-    """hydraulics.friction.friction_factor_Re, turbulent and transition branches"""
-    fT, dfT = colebrook(Re, eD)
-    phiT = Re * fT
-    dphiT = fT + Re * dfT
-    w, dw = smoothstep((Re - LAMINAR_RE) / (TURBULENT_RE - LAMINAR_RE))
-    dw /= TURBULENT_RE - LAMINAR_RE
-    return (1.0 - w) * 64.0 + w * phiT, dw * (phiT - 64.0) + w * dphiT
-
-
-def line_loss(Q, G, k, ng, kq):
-    """lines.line_loss, the groups of position k from G"""
-    aQ = abs(Q)
-    dp = 0.0
-    d = 0.0
-    for j in range(ng):
-        c_re, c_lam, a = G[k, j, 0], G[k, j, 1], G[k, j, 2]
-        Re = c_re * aQ
-        if Re <= LAMINAR_RE:
-            dp += 64.0 * c_lam * Q
-            d += 64.0 * c_lam
-            continue
-        if Re < TURBULENT_RE:
-            phi, dphi = phi_Re(Re, 3.7 * a)
-        else:
-            b = 2.51 / Re
-            y = -2.0 * math.log10(a + 5.74 * Re**-0.9)
-            u = a + b * y
-            y -= (y + 2.0 * math.log10(u)) / (1.0 + _K * b / u)
-            u = a + b * y
-            y -= (y + 2.0 * math.log10(u)) / (1.0 + _K * b / u)
-            u = a + b * y
-            dy = _K * b * y / (Re * u) / (1.0 + _K * b / u)
-            f = 1.0 / (y * y)
-            phi = Re * f
-            dphi = f - 2.0 * Re * f / y * dy
-        dp += c_lam * phi * Q
-        d += c_lam * (phi + Re * dphi)
-    dp += kq * Q * aQ
-    d += 2.0 * kq * aQ
-    return dp, d
-
-
-def line_flow(Q, dp0, G, k, ng, kq, Z):
-    """lines.line_flow"""
-    Qt = Q
-    for _ in range(60):
-        loss, dloss = line_loss(Qt, G, k, ng, kq)
-        step = (Z * (Qt - Q) + loss - dp0) / (Z + dloss)
-        Qt -= step
-        if abs(step) <= 1.0e-5 * abs(Qt) + 1.0e-15:
-            return Qt, dloss
-    raise ArithmeticError("line flow did not converge")
+# The kernel: plain Python until _functions() compiles it (each name below, and each law
+# imported from scalar, is replaced by its numba dispatcher, so that the compiled
+# functions call each other).
 
 
 def source(F, Ix, B, Vd):
-    """Model.source_pressure with BankCurve.pressure"""
+    """Model.source_pressure (BankCurve.pressure through the regulator)"""
     if Ix[HAS_BANK] == 0:
         return F[P_SET], 0.0
-    V1 = F[B_V1]
-    V = V1 + Vd
-    if V < 0.05 * V1:
-        V = 0.05 * V1
-    if Ix[BANK_REAL] == 0:
-        pa = F[B_P1] * (V1 / V) ** F[B_N]
-        dpa = -F[B_N] * pa / V
-    else:
-        u = math.log(V)
-        k = (u - F[B_U0]) / F[B_H]
-        # Python's int() and math.exp raise where machine code would go on with garbage
-        # (a NaN or runaway state): raise as BankCurve does, so both runs restart alike
-        if k != k:
-            raise ValueError("cannot convert float NaN to integer")
-        if math.isinf(k):
-            raise OverflowError("cannot convert float infinity to integer")
-        i = int(k)
-        nint = Ix[B_NINT]
-        i = 0 if i < 0 else (nint - 1 if i >= nint else i)
-        s = u - (F[B_U0] + i * F[B_H])
-        c3, c2, c1, c0 = B[0, i], B[1, i], B[2, i], B[3, i]
-        lnp = ((c3 * s + c2) * s + c1) * s + c0
-        dlnp = (3.0 * c3 * s + 2.0 * c2) * s + c1
-        pa = math.exp(lnp)
-        if math.isinf(pa) and not math.isinf(lnp):
-            raise OverflowError("math range error")
-        dpa = pa * dlnp / V
-    pb = pa - F[B_ATM]
-    dpb = dpa
-    if F[B_V0] < V:
-        w, dw = smoothstep((V - F[B_V0]) / F[B_DVX])
-        dw /= F[B_DVX]
-        pb, dpb = pb * (1.0 - w), dpa * (1.0 - w) - pb * dw
-    a = F[P_SET]
-    b = pb - F[REG_DROP]
-    r = math.sqrt((a - b) * (a - b) + F[REG_EPS] * F[REG_EPS])
-    return 0.5 * (a + b - r), 0.5 * (1.0 + (a - b) / r) * dpb
+    pb, dpb = bank_pressure(
+        Vd, F[B_V1], F[B_V0], F[B_P1], F[B_N], F[B_DVX], F[B_ATM], Ix[BANK_REAL] == 1,
+        F[B_U0], F[B_H], Ix[B_NINT], B[0], B[1], B[2], B[3],
+    )  # fmt: skip
+    return regulator_outlet(F[P_SET], pb, dpb, F[REG_DROP], F[REG_EPS])
 
 
 def flows(t, s, F, Ix, L, G, B, D, Qt):
@@ -366,7 +247,7 @@ def flows(t, s, F, Ix, L, G, B, D, Qt):
         iQ = int(L[k, L_IQ])
         kq = L[k, L_KQF] + L[k, L_KQS] * ramp
         dp0 = p_up - p_dn - F[RHOG] * L[k, L_DZ]
-        Qt[k], dloss = line_flow(s[iQ], dp0, G, k, int(L[k, L_NG]), kq, Z)
+        Qt[k], dloss = line_flow(s[iQ], dp0, G[k, : int(L[k, L_NG])], kq, Z)
         g = 1.0 / (Z + dloss)
         D[k, iQ] += Z * g
         if up >= 0:
@@ -383,45 +264,17 @@ def flows(t, s, F, Ix, L, G, B, D, Qt):
 
 def forces(x, v, F, Ix):
     """Friction, drag, shear and stop forces resisting closing [N], with derivatives."""
-    ve = F[V_EPS]
-    th = math.tanh(v / ve)
-    dth = (1.0 - th * th) / ve
     if Ix[STRIBECK] == 0:
-        Ff, dFf = F[FC] * th + F[SIG2] * v, F[FC] * dth + F[SIG2]
+        Ff, dFf = coulomb_friction(v, F[FC], F[SIG2], F[V_EPS])
     else:
-        vs = F[VS]
-        u = v / vs
-        e = math.exp(-(u * u))
-        g = F[FC] + (F[FS] - F[FC]) * e
-        dg = (F[FS] - F[FC]) * e * (-2.0 * v / (vs * vs))
-        Ff, dFf = g * th + F[SIG2] * v, dg * th + g * dth + F[SIG2]
+        Ff, dFf = stribeck_friction(v, F[FC], F[FS], F[VS], F[SIG2], F[V_EPS])
     Fd, dFd = 0.0, 0.0
     if F[DRAG_AREA] > 0.0:
         Fd, dFd = drag_force(v, F[MUD_RHO], F[MUD_MU], F[DRAG_AREA], F[DRAG_LENGTH])
     Fsh, dFsh = 0.0, 0.0
-    if Ix[HAS_SHEAR] == 1:  # ShearProfile.force
-        u = x - F[SH_X]
-        peak, rise, sever = F[SH_PEAK], F[SH_RISE], F[SH_SEVER]
-        if 0.0 < u < sever:
-            if u <= rise:
-                sm, dsm = smoothstep(u / rise)
-                Fsh, dFsh = peak * sm, peak * dsm / rise
-            else:
-                span = sever - rise
-                sm, dsm = smoothstep((u - rise) / span)
-                Fsh, dFsh = peak * (1.0 - sm), -peak * dsm / span
-    Fst, dFst_dx, dFst_dv = 0.0, 0.0, 0.0  # Model.stop: both end stops
-    k, c, delta = F[K_STOP], F[C_STOP], F[STOP_DELTA]
-    for sign, d, vv in ((1.0, x - F[STROKE], v), (-1.0, -x, -v)):
-        if d > 0.0:
-            if d < delta:
-                q, dq = 0.5 * d * d / delta, d / delta
-            else:
-                q, dq = d - 0.5 * delta, 1.0
-            w, dw = smoothstep(d / delta)
-            Fst += sign * (k * q + c * w * vv)
-            dFst_dx += k * dq + c * dw / delta * vv
-            dFst_dv += c * w
+    if Ix[HAS_SHEAR] == 1:
+        Fsh, dFsh = shear_force(x, F[SH_X], F[SH_PEAK], F[SH_RISE], F[SH_SEVER])
+    Fst, dFst_dx, dFst_dv = end_stops(x, v, F[STROKE], F[K_STOP], F[C_STOP], F[STOP_DELTA])
     return Ff, dFf, Fd, dFd, Fsh, dFsh, Fst, dFst_dx, dFst_dv
 
 
@@ -437,8 +290,8 @@ def chambers(s, F, Ix, Qt):
         QinC, QinO = -Qt[2], Qt[1]
     qC = QinC - F[NAC] * v
     qO = QinO + F[NAO] * v
-    bC, dbC = bulk(s[2], beta, air)
-    bO, dbO = bulk(s[3], beta, air)
+    bC, dbC = effective_bulk_modulus(s[2], beta, air)
+    bO, dbO = effective_bulk_modulus(s[3], beta, air)
     ZfC = F[ZFC] * math.sqrt(bC / beta)
     ZfO = F[ZFO] * math.sqrt(bO / beta)
     return VC, VO, qC, qO, bC, dbC, bO, dbO, ZfC, ZfO
@@ -464,9 +317,9 @@ def rhs_into(t, y, F, Ix, L, G, B, out):
             out[iQ] = L[k, L_ZI] * (Qt[k] - y[iQ])
     beta, air = F[BETA], F[AIR]
     if Ix[IPU] >= 0:
-        out[Ix[IPU]] = bulk(y[Ix[IPU]], beta, air)[0] / F[VU] * (Qt[0] - Qt[1])
+        out[Ix[IPU]] = effective_bulk_modulus(y[Ix[IPU]], beta, air)[0] / F[VU] * (Qt[0] - Qt[1])
     if Ix[IPD] >= 0:
-        out[Ix[IPD]] = bulk(y[Ix[IPD]], beta, air)[0] / F[VD] * (Qt[2] - Qt[3])
+        out[Ix[IPD]] = effective_bulk_modulus(y[Ix[IPD]], beta, air)[0] / F[VD] * (Qt[2] - Qt[3])
     out[Ix[IVS]] = Qt[0]
     out[Ix[IVIN]] = Qt[1]
     VC, VO, qC, qO, bC, _, bO, _, ZfC, ZfO = chambers(y, F, Ix, Qt)
@@ -503,12 +356,12 @@ def jac_into(t, y, F, Ix, L, G, B, J):
     beta, air = F[BETA], F[AIR]
     ipU, ipD = Ix[IPU], Ix[IPD]
     if ipU >= 0:
-        bU, dbU = bulk(y[ipU], beta, air)
+        bU, dbU = effective_bulk_modulus(y[ipU], beta, air)
         kU = bU / F[VU]
         J[ipU, :] += kU * D[0, :] - kU * D[1, :]
         J[ipU, ipU] += dbU / F[VU] * (Qt[0] - Qt[1])
     if ipD >= 0:
-        bD, dbD = bulk(y[ipD], beta, air)
+        bD, dbD = effective_bulk_modulus(y[ipD], beta, air)
         kD = bD / F[VD]
         J[ipD, :] += kD * D[2, :] - kD * D[3, :]
         J[ipD, ipD] += dbD / F[VD] * (Qt[2] - Qt[3])
@@ -580,19 +433,7 @@ def resist_force_static(x, F, Ix):
     """Model.resist_force_static with ShearProfile.max_ahead"""
     f = F[F_STATIC]
     if Ix[HAS_SHEAR] == 1 and Ix[CLOSING] == 1 and x >= F[SH_X]:
-        xc, rise, sever, peak = F[SH_X], F[SH_RISE], F[SH_SEVER], F[SH_PEAK]
-        if x - xc >= sever:
-            f += 0.0
-        elif x - xc <= rise:
-            f += peak
-        else:  # ShearProfile.force
-            u = x - xc
-            if u <= 0.0 or u >= sever:
-                f += 0.0
-            elif u <= rise:
-                f += peak * smoothstep(u / rise)[0]
-            else:
-                f += peak * (1.0 - smoothstep((u - rise) / (sever - rise))[0])
+        f += shear_max_ahead(x, F[SH_X], F[SH_PEAK], F[SH_RISE], F[SH_SEVER])
     return f
 
 
@@ -697,14 +538,42 @@ def event_step(t, y, F, Ix, L, B, K, g):
     return mask
 
 
+# The assembly, compiled after the laws (scalar.compiled()) in this order
 _ORDER = (
-    "smoothstep", "colebrook", "bulk", "drag_force", "phi_Re", "line_loss", "line_flow",
     "source", "flows", "forces", "chambers", "rhs_into", "rhs", "jac_into", "jac",
     "rhs_counted", "jac_counted", "static_pressures", "resist_force_static", "drive_force_bound",
     "stall_margin", "seal_margin", "settled_margin", "margin", "event_step",
 )  # fmt: skip
-# What Python calls (each has its own entry in numba's cache; its callees are linked in)
+# What Python calls: each has its own entry in numba's disk cache (its callees, laws
+# included, are linked into it); the rest is compiled in memory when these are.
 ENTRY_POINTS = ("rhs", "jac", "rhs_counted", "jac_counted", "margin", "event_step")
+# Every source file whose functions _functions() compiles (a test holds the list whole)
+SOURCES = (Path(scalar.__file__), Path(__file__))
+
+
+def source_key(paths: tuple[Path, ...] = SOURCES) -> str:
+    """Hash of the text of the files ``paths`` (16 hex digits): the compiled kernel's
+    cache key."""
+    h = hashlib.sha256()
+    for path in paths:
+        h.update(path.read_bytes())
+        h.update(b"\0")
+    return h.hexdigest()[:16]
+
+
+SOURCE_KEY = source_key()
+
+
+def keyed(fn: Callable, key: str) -> Callable:
+    """``fn`` with ``key`` appended to its qualified name, under which numba's
+    ``cache=True`` files its disk cache entry (and cached() finds it): a new key is a
+    new entry, compiled afresh. Returns fn (not a copy)."""
+    fn.__qualname__ = f"{fn.__name__}_{key}"
+    return fn
+
+
+for _name in ENTRY_POINTS:  # at import, so that cached() reads the entries of this source
+    keyed(globals()[_name], SOURCE_KEY)
 
 
 def _functions() -> dict[str, Any]:
@@ -713,7 +582,8 @@ def _functions() -> dict[str, Any]:
         import numba
 
         g = globals()
+        g.update(scalar.compiled())  # the laws, compiled: the assembly calls these
         for name in _ORDER:  # callees first: each compiled caller sees compiled callees
-            g[name] = numba.njit(cache=True, nogil=True)(g[name])
+            g[name] = numba.njit(cache=name in ENTRY_POINTS, nogil=True)(g[name])
         _compiled.update({name: g[name] for name in ENTRY_POINTS})
     return _compiled

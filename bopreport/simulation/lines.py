@@ -13,86 +13,34 @@ Z = I c / L, so that the flow through it, Q_t, solves
     Z (Q_t - Q) + loss(Q_t) = p_up - p_down - rho g dz,    I dQ/dt = Z (Q_t - Q)
 
 with loss = sum_seg phi(Re) mu L Q / (2 D^2 A) + (sum K / A^2 + s(t)^-2 sum K_spm / A^2)
-rho Q|Q| / 2 (phi = f Re, :mod:`bopreport.hydraulics.friction`). An empty supply or vent
-line has no state: the source or the vent connects to the function line. docs/model.md
-derives each term.
+rho Q|Q| / 2 (phi = f Re, :mod:`bopreport.hydraulics.friction`): the laws
+:func:`~bopreport.hydraulics.scalar.line_loss` and
+:func:`~bopreport.hydraulics.scalar.line_flow`, which this module re-exports. An empty
+supply or vent line has no state: the source or the vent connects to the function line.
+docs/model.md derives each term.
 """
 
 from __future__ import annotations
 
 import math
-from math import log10
 
 from bopreport.constants import G
-from bopreport.hydraulics.friction import (
-    _K,
-    LAMINAR_RE,
-    TURBULENT_RE,
-    friction_factor_Re,
-    pipe_loss_coefficient,
-)
+from bopreport.hydraulics.friction import pipe_loss_coefficient
+from bopreport.hydraulics.scalar import line_flow, line_loss  # the laws, written once
 from bopreport.parameters import Circuit, Line
+
+__all__ = [
+    "FACE_IMPEDANCE",
+    "LINE_IMPEDANCE",
+    "LineModel",
+    "Lines",
+    "face_impedance",
+    "line_flow",
+    "line_loss",
+]
 
 FACE_IMPEDANCE = 1.0  # x rho c L / V of the adjoining line, at each chamber face [-]
 LINE_IMPEDANCE = 1.0  # x the line's characteristic impedance I c / L [-]
-
-
-def line_loss(Q: float, groups: tuple, kq: float) -> tuple[float, float]:
-    """Pressure loss of a line [Pa] at flow Q and d loss / dQ.
-
-    The turbulent branch of :func:`~bopreport.hydraulics.friction.friction_factor_Re`
-    is inlined here: this is the innermost loop of the right-hand side
-    (tests/test_lines.py holds it equal to the tested hydraulics functions).
-    """
-    aQ = abs(Q)
-    dp = 0.0
-    d = 0.0
-    for c_re, c_lam, a in groups:  # a = eD / 3.7
-        Re = c_re * aQ
-        if Re <= LAMINAR_RE:
-            dp += 64.0 * c_lam * Q
-            d += 64.0 * c_lam
-            continue
-        if Re < TURBULENT_RE:
-            phi, dphi = friction_factor_Re(Re, 3.7 * a)
-        else:
-            # Colebrook, Swamee-Jain start + 2 Newton steps (see colebrook_explicit)
-            b = 2.51 / Re
-            y = -2.0 * log10(a + 5.74 * Re**-0.9)
-            u = a + b * y
-            y -= (y + 2.0 * log10(u)) / (1.0 + _K * b / u)
-            u = a + b * y
-            y -= (y + 2.0 * log10(u)) / (1.0 + _K * b / u)
-            u = a + b * y
-            dy = _K * b * y / (Re * u) / (1.0 + _K * b / u)
-            f = 1.0 / (y * y)
-            phi = Re * f
-            dphi = f - 2.0 * Re * f / y * dy
-        dp += c_lam * phi * Q
-        d += c_lam * (phi + Re * dphi)
-    dp += kq * Q * aQ
-    d += 2.0 * kq * aQ
-    return dp, d
-
-
-def line_flow(Q: float, dp0: float, groups: tuple, kq: float, Z: float) -> tuple[float, float]:
-    """Flow through a line, Q_t, from its inertial flow Q and driving pressure dp0.
-
-    Solves ``Z (Q_t - Q) + loss(Q_t) = dp0`` by Newton from Q_t = Q (the residual is
-    monotone in Q_t, so the root is unique) and returns Q_t and loss'(Q_t). Newton's
-    error after a step of relative size e is about e^2 / 2 for this residual, so a step
-    below 1e-5 |Q_t| leaves an error below about 1e-10 (four decades under the
-    integrator's tolerances) and ends the iteration.
-    """
-    Qt = Q
-    dloss = 0.0
-    for _ in range(60):
-        loss, dloss = line_loss(Qt, groups, kq)
-        step = (Z * (Qt - Q) + loss - dp0) / (Z + dloss)
-        Qt -= step
-        if abs(step) <= 1.0e-5 * abs(Qt) + 1.0e-15:
-            return Qt, dloss
-    raise ArithmeticError("line flow did not converge")  # pragma: no cover (monotone)
 
 
 def face_impedance(line: Line, rho: float, wave_speed: float) -> float:

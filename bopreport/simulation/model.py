@@ -51,6 +51,13 @@ from bopreport.hydraulics.drag import HAIDER_LEVENSPIEL, drag_force, equivalent_
 from bopreport.hydraulics.fittings import MINOR_LOSS
 from bopreport.hydraulics.friction import COLEBROOK, HAGEN_POISEUILLE, smoothstep
 from bopreport.hydraulics.gas import GAS_MODEL, BankCurve, bank_curve_from_supply
+from bopreport.hydraulics.scalar import (  # the laws, written once (the kernel compiles them)
+    coulomb_friction,
+    end_stops,
+    lugre_friction,
+    regulator_outlet,
+    stribeck_friction,
+)
 from bopreport.hydraulics.shear import SHEAR_CORRELATIONS, ShearProfile, peak_shear_force
 from bopreport.parameters import Parameters
 from bopreport.simulation.lines import LINE_IMPEDANCE, Lines, face_impedance
@@ -91,22 +98,6 @@ SEAL_FRICTION = {
         "lubricated contacts",
     ),
 }
-
-
-def _stop_force(d: float, k: float, c: float, delta: float, v: float) -> tuple[float, float, float]:
-    """Contact force k q(d) + c w(d) v of a stop penetrated by d, with dF/dd and dF/dv.
-
-    q is C1: 0 for d <= 0, d^2 / (2 delta) up to delta, then linear; w is the cubic
-    smoothstep of d / delta, so the damper engages smoothly too.
-    """
-    if d <= 0.0:
-        return 0.0, 0.0, 0.0
-    if d < delta:
-        q, dq = 0.5 * d * d / delta, d / delta
-    else:
-        q, dq = d - 0.5 * delta, 1.0
-    w, dw = smoothstep(d / delta)
-    return k * q + c * w * v, k * dq + c * dw / delta * v, c * w
 
 
 def _add(J: np.ndarray, row: int, coef: float, d: dict[int, float]) -> None:
@@ -344,12 +335,7 @@ class Model:
         if self.bank is None:
             return self.p_set, 0.0
         pb, dpb = self.bank.pressure(V_src)
-        a = self.p_set
-        b = pb - self.reg_drop
-        # products, not ** 2: libm's pow(x, 2) is not always the rounded x * x, which the
-        # compiled kernel (simulation.kernel) computes; so both give the same bits
-        r = math.sqrt((a - b) * (a - b) + self.reg_eps * self.reg_eps)
-        return 0.5 * (a + b - r), 0.5 * (1.0 + (a - b) / r) * dpb
+        return regulator_outlet(self.p_set, pb, dpb, self.reg_drop, self.reg_eps)
 
     def static_pressures(self, V_src: float) -> tuple[float, float]:
         """Static pressures at the pressurised and the return chamber [Pa] (no flow)."""
@@ -430,37 +416,23 @@ class Model:
     # ------------------------------------------------------------------ forces
     def friction(self, v: float, z: float) -> tuple[float, float, float, float]:
         """Seal friction F [N], dF/dv, dF/dz, and dz/dt (LuGre; 0 otherwise)."""
-        ve = self.v_eps
-        th = math.tanh(v / ve)
-        dth = (1.0 - th * th) / ve
         if self.fr_model == "coulomb":
-            return self.Fc * th + self.sig2 * v, self.Fc * dth + self.sig2, 0.0, 0.0
-        u = v / self.vs
-        e = math.exp(-(u * u))  # u * u, not u ** 2: as the kernel (see source_pressure)
-        g = self.Fc + (self.Fs - self.Fc) * e
-        dg = (self.Fs - self.Fc) * e * (-2.0 * v / (self.vs * self.vs))
+            return *coulomb_friction(v, self.Fc, self.sig2, self.v_eps), 0.0, 0.0
         if self.fr_model == "stribeck":
-            return g * th + self.sig2 * v, dg * th + g * dth + self.sig2, 0.0, 0.0
-        # LuGre (Canudas de Wit et al. 1995) with the standard g(v) = Fc + (Fs - Fc) e^..
-        if g <= 0.0:  # no friction at all
-            return self.sig2 * v, self.sig2, 0.0, 0.0
-        ke = ABS_SMOOTHING * ve
-        r = math.sqrt(v * v + ke * ke)
-        av = r - ke
-        dav = v / r
-        s0 = self.sig0
-        zdot = v - s0 * av * z / g
-        dzdot_dv = 1.0 - s0 * z * (dav * g - av * dg) / (g * g)
-        dzdot_dz = -s0 * av / g
-        F = s0 * z + self.sig1 * zdot + self.sig2 * v
-        return F, self.sig1 * dzdot_dv + self.sig2, s0 + self.sig1 * dzdot_dz, zdot
+            return *stribeck_friction(v, self.Fc, self.Fs, self.vs, self.sig2, self.v_eps), 0.0, 0.0
+        return self._lugre(v, z)[:4]
+
+    def _lugre(self, v: float, z: float) -> tuple[float, float, float, float, float, float]:
+        """LuGre (Canudas de Wit et al. 1995) with the standard g(v) = Fc + (Fs - Fc) e^..
+        (:func:`~bopreport.hydraulics.scalar.lugre_friction`)."""
+        return lugre_friction(
+            v, z, self.Fc, self.Fs, self.vs, self.sig0, self.sig1, self.sig2,
+            ABS_SMOOTHING * self.v_eps,
+        )  # fmt: skip
 
     def stop(self, x: float, v: float) -> tuple[float, float, float]:
         """End-stop force resisting closing [N] and dF/dx, dF/dv (both stops)."""
-        k, c, d = self.k_stop, self.c_stop, self.stop_delta
-        F1, dF1, dv1 = _stop_force(x - self.S, k, c, d, v)
-        F0, dF0, dv0 = _stop_force(-x, k, c, d, -v)
-        return F1 - F0, dF1 + dF0, dv1 + dv0
+        return end_stops(x, v, self.S, self.k_stop, self.c_stop, self.stop_delta)
 
     # ------------------------------------------------------------------ rhs
     def _ramp(self, t: float) -> float:
@@ -649,22 +621,9 @@ class Model:
         if self.iz >= 0:
             iz = self.iz
             J[1, iz] = -dFf_dz / m
-            h = self._lugre_zdot_partials(v, z)
-            J[iz, 1] = h[0]
-            J[iz, iz] = h[1]
-
-    def _lugre_zdot_partials(self, v: float, z: float) -> tuple[float, float]:
-        e = math.exp(-((v / self.vs) ** 2))
-        g = self.Fc + (self.Fs - self.Fc) * e
-        if g <= 0.0:
-            return 0.0, 0.0
-        dg = (self.Fs - self.Fc) * e * (-2.0 * v / (self.vs * self.vs))
-        ke = ABS_SMOOTHING * self.v_eps
-        r = math.sqrt(v * v + ke * ke)
-        av = r - ke
-        dav = v / r
-        s0 = self.sig0
-        return 1.0 - s0 * z * (dav * g - av * dg) / (g * g), -s0 * av / g
+            h = self._lugre(v, z)
+            J[iz, 1] = h[4]
+            J[iz, iz] = h[5]
 
     # ------------------------------------------------------------------ outputs
     def output_names(self) -> list[tuple[str, str]]:
