@@ -1,8 +1,9 @@
-"""simulation.lines: the right-hand side's inlined line loss is the tested hydraulics one.
+"""simulation.lines: the line loss law (hydraulics.scalar.line_loss) on a line's merged
+segment groups is the per-segment Darcy-Weisbach loss.
 
 Expected values: :func:`bopreport.simulation.requirement.line_pressure_drop`, which is
-built from the hydraulics functions that tests/test_hydraulics.py checks against
-fluids and hand calculations (Darcy-Weisbach with Colebrook, minor losses).
+built per segment from the hydraulics functions that tests/test_hydraulics.py checks
+against fluids and hand calculations (Darcy-Weisbach with Colebrook, minor losses).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from tests.simcases import ob200, thesis_circuit
 
 @pytest.mark.parametrize("name", ["supply", "close", "open", "vent"])
 @pytest.mark.parametrize("flow", [1e-6, 3e-4, 2e-3, 1.5e-2, -4e-3])
-def test_line_loss_equals_the_hydraulics_functions(name, flow):
+def test_line_loss_equals_the_per_segment_darcy_weisbach(name, flow):
     # Laminar, transitional and turbulent flows in the thesis lines, both directions;
     # the SPM valve fully open (ramp factor 1). 1e-9: the two evaluate the same laws,
     # in a different order (merged segments) and with Newton steps of the same count.

@@ -3,7 +3,10 @@ transition, with its analytic derivative.
 
 The simulation evaluates these functions from a scalar Python right-hand side many
 thousand times per run, so they use the :mod:`math` module on floats only (no NumPy
-call overhead) and return the derivative alongside the value for the Jacobian.
+call overhead) and return the derivative alongside the value for the Jacobian. The laws
+themselves (:func:`smoothstep`, :func:`colebrook_explicit`, :func:`friction_factor_Re`
+and the Re band) are written once in :mod:`bopreport.hydraulics.scalar`, which the
+compiled kernel compiles; this module re-exports them with the correlation records.
 
 Why a blend instead of a switch: the Darcy factor jumps from 64/Re = 0.032 to about
 0.05 at Re = 2000 when the laminar and turbulent laws are switched. The pressure loss
