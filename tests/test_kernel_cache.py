@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import inspect
 import os
+import pickle
 import subprocess
 import sys
 from pathlib import Path
@@ -86,8 +87,10 @@ def _compiled_files() -> set[Path]:
 def test_the_key_covers_every_file_the_kernel_compiles() -> None:
     assert _compiled_files() == {p.resolve() for p in kernel.SOURCES}
     for name in kernel.ENTRY_POINTS:  # the names numba files their cache entries under
-        fn = getattr(kernel, name)
-        assert getattr(fn, "py_func", fn).__qualname__ == f"{name}_{kernel.SOURCE_KEY}"
+        obj = getattr(kernel, name)
+        fn = getattr(obj, "py_func", obj)
+        assert fn.__qualname__ == f"{name}_{kernel.SOURCE_KEY}"
+        assert pickle.loads(pickle.dumps(fn)) is fn  # still found by its (keyed) name
 
 
 def test_the_key_changes_with_any_edit_of_those_files(tmp_path: Path) -> None:

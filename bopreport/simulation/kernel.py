@@ -573,7 +573,8 @@ def keyed(fn: Callable, key: str) -> Callable:
 
 
 for _name in ENTRY_POINTS:  # at import, so that cached() reads the entries of this source
-    keyed(globals()[_name], SOURCE_KEY)
+    _fn = keyed(globals()[_name], SOURCE_KEY)
+    globals()[_fn.__qualname__] = _fn  # where pickle looks a function up by its name
 
 
 def _functions() -> dict[str, Any]:
