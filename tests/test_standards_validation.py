@@ -22,6 +22,7 @@ from bopreport.compliance.sizing import (
 from bopreport.constants import INCH, LB_PER_FT, LBF, P_ATM, PSI, US_GAL
 from bopreport.hydraulics.gas import Bank, nitrogen_property
 from bopreport.hydraulics.shear import (
+    C3_TABLE,
     cameron_c3,
     cameron_eb702d_pressure,
     cameron_eb702d_psi,
@@ -193,16 +194,17 @@ ISR_CASES = pytest.mark.parametrize(
 
 @ISR_CASES
 def test_cameron_u_isr_shear_pressures(weight, yield_ksi, expected):
-    entry = cameron_c3("ISR", "S-135")
-    assert entry.c3 == 0.18 and entry.bulletin == "EB 702 D"
-    p = cameron_eb702d_psi(weight, yield_ksi * 1e3, 6800.0, 224.5, 17.9, entry.c3)
+    c3 = 0.18  # the package's C3 (the table refuses ISR S-135: 0.18 vs 0.19, see below)
+    entry = next(e for e in C3_TABLE if e.source.startswith("public shear verification"))
+    assert (entry.ram_type, entry.grade, entry.c3) == ("ISR", "S-135", c3)
+    p = cameron_eb702d_psi(weight, yield_ksi * 1e3, 6800.0, 224.5, 17.9, c3)
     assert p == pytest.approx(expected, abs=0.5)
     # The same in SI, and the thesis form with C1 = A_close, C2 = A_close / CR.
     si = cameron_eb702d_pressure(
-        weight * LB_PER_FT, yield_ksi * 1e3 * PSI, 6800 * PSI, 224.5 * INCH**2, 17.9, entry.c3
+        weight * LB_PER_FT, yield_ksi * 1e3 * PSI, 6800 * PSI, 224.5 * INCH**2, 17.9, c3
     )
     assert si / PSI == pytest.approx(p, rel=1e-12)
-    thesis = oem_nominal_weight_psi(weight, yield_ksi * 1e3, 6800.0, 224.5, 224.5 / 17.9, entry.c3)
+    thesis = oem_nominal_weight_psi(weight, yield_ksi * 1e3, 6800.0, 224.5, 224.5 / 17.9, c3)
     assert thesis == pytest.approx(p, rel=1e-12)
 
 
@@ -222,6 +224,8 @@ def _isr_case(weight: float, yield_ksi: float):
         yield_strength=yield_ksi * 1e3 * PSI,
         shear_method="cameron_eb702d",
         oem_ram_type="ISR",
+        oem_c3=0.18,  # entered from the package, with its bulletin
+        shear_bulletin_revision="EB 702 D",
     )
     return dataclasses.replace(base, drill_pipe=pipe, well=Well(well_pressure=6800 * PSI))
 
@@ -238,7 +242,7 @@ def test_cameron_u_isr_through_the_shear_check(weight, yield_ksi, expected):
     assert row.selected
     assert row.regulator_pressure_needed / PSI == pytest.approx(expected, abs=0.5)
     assert "C3 = 0.18 (ISR S-135; EB 702 D" in row.constants
-    assert "revision not stated by the source" in row.constants
+    assert "entered (DrillPipe.oem_c3)" in row.constants
 
 
 def test_distortion_energy_beside_cameron_for_the_5_in_pipe():
@@ -251,26 +255,77 @@ def test_distortion_energy_beside_cameron_for_the_5_in_pipe():
     assert de < 0.18 * 19.5 * 135e3
 
 
+# Source for the C3 rows: the public lookup of an open-source shear tool (secondary,
+# docs/standards.md), grades E-75, L-80, X-95, G-105, P-110, Q-125, S-135.
+SBR_LOOKUP = (0.33, 0.31, 0.30, 0.24, 0.24, 0.24, 0.23)
+TYPE_B_LOOKUP = (0.28, 0.26, 0.25, 0.22, 0.22, 0.22, 0.19)
+GRADES = ("E-75", "L-80", "X-95", "G-105", "P-110", "Q-125", "S-135")
+
+
+@pytest.mark.parametrize(
+    ("grade", "sbr", "type_b"), list(zip(GRADES, SBR_LOOKUP, TYPE_B_LOOKUP, strict=True))
+)
+def test_c3_by_ram_group_and_grade(grade, sbr, type_b):
+    assert cameron_c3("SBR", grade).c3 == sbr
+    for ram in ("DS", "DSI", "DVS", "Super Shear"):
+        assert cameron_c3(ram, grade).c3 == type_b
+    if grade != "S-135":
+        assert cameron_c3("ISR", grade).c3 == type_b
+
+
+def test_sbr_s135_is_0_23_with_its_source():
+    e = cameron_c3("SBR", "S-135")
+    assert e.c3 == 0.23 and e.bulletin == "EB 702 D" and "public C3 lookup" in e.source
+    # the shearing blind ram takes more force than the other group on every grade
+    assert all(s > b for s, b in zip(SBR_LOOKUP, TYPE_B_LOOKUP, strict=True))
+
+
 def test_c3_lookup_refuses_ambiguous_or_missing_entries():
-    # 0.18 vs 0.19 for S-135 in shearing-blind rams: which revision gives which is not
-    # known, so no revision named (or any revision) picks one
-    with pytest.raises(ValueError, match="differs between revisions"):
-        cameron_c3("SBR", "S-135")
+    # ISR S-135: 0.18 in the 2018 verification package, 0.19 in the lookup; which revision
+    # gives which is not known, so no revision named (or any revision) picks one
+    with pytest.raises(ValueError, match="differs between revisions") as err:
+        cameron_c3("ISR", "S-135")
+    assert "0.19" in str(err.value) and "0.18" in str(err.value)
+    assert "shear_bulletin_revision naming its revision" in str(err.value)
     with pytest.raises(ValueError, match="does not guess"):
-        cameron_c3("SBR", "S-135", "EB 702 D")
+        cameron_c3("ISR", "S-135", "EB 702 D")
     with pytest.raises(KeyError, match="enter it from the bulletin"):
-        cameron_c3("ISR", "G-105")
+        cameron_c3("ISR", "V-150")
     # spelling of the designation and grade is not significant
-    assert cameron_c3("isr", "S135").c3 == 0.18
+    assert cameron_c3("sbr", "S135").c3 == 0.23
+    assert cameron_c3("supershear", "g105").c3 == 0.22
 
 
 def test_cameron_method_without_a_table_row_is_refused_by_the_model():
-    pipe = dataclasses.replace(_isr_case(19.5, 135.0).drill_pipe, oem_ram_type="SBR")
+    pipe = dataclasses.replace(_isr_case(19.5, 135.0).drill_pipe, oem_c3=None)
     with pytest.raises(ValueError, match="differs between revisions"):
         peak_shear_force(pipe, 224.5 * INCH**2)
     # an entered C3 overrides the table and is what the force uses
     given = dataclasses.replace(pipe, oem_c3=0.19, shear_bulletin_revision="EB 702 D rev X")
     assert peak_shear_force(given, 1.0) / LBF == pytest.approx(0.19 * 19.5 * 135e3, rel=1e-12)
+
+
+def test_dimensional_weight_2_92_against_steel_density():
+    """w' = 2.92 (OD^2 - ID^2) lb/ft for pipe without a nominal weight. Steel at 7850
+    kg/m^3 (0.2836 lb/in^3) over pi/4 (OD^2 - ID^2) in^2 and 12 in of length weighs
+    2.67 (OD^2 - ID^2) lb/ft (plain end); 2.92 is that times about 1.09, the nominal-to-
+    plain-end ratio of drill pipe: for 5 in 19.5 lb/ft (wall 0.362 in, API 5DP) it gives
+    the nominal weight to 1 %."""
+    lb_per_in3 = 7850.0 * 0.45359237**-1 * 0.0254**3  # kg/m^3 -> lb/in^3
+    assert lb_per_in3 == pytest.approx(0.2836, abs=1e-4)
+    plain_end = lb_per_in3 * math.pi / 4.0 * 12.0  # lb/ft per in^2 of OD^2 - ID^2
+    assert plain_end == pytest.approx(2.67, abs=0.01)
+    od, id_ = 5.0, 5.0 - 2 * 0.362
+    assert 2.92 * (od**2 - id_**2) == pytest.approx(19.5, rel=0.01)
+    assert 19.5 / (plain_end * (od**2 - id_**2)) == pytest.approx(2.92 / plain_end, rel=0.01)
+    # the model takes it when no nominal weight is given, and says so in the row
+    base = _isr_case(19.5, 135.0)
+    pipe = dataclasses.replace(base.drill_pipe, nominal_weight=0.0)
+    w = 2.92 * (od**2 - 4.276**2)  # the case's ID
+    assert peak_shear_force(pipe, 1.0) / LBF == pytest.approx(0.18 * w * 135e3, rel=1e-9)
+    params = dataclasses.replace(base, drill_pipe=pipe)
+    row = next(r for r in shear_check(params).rows if r.method == "cameron_eb702d")
+    assert "w' = 2.92 (OD^2 - ID^2)" in row.constants
 
 
 # =========================================================================== missing inputs

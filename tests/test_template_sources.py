@@ -221,14 +221,14 @@ def _drill_pipe_errors(path) -> list[str]:
 
 
 def test_eb702d_with_a_table_row_is_valid(edited):
-    path = edited({"DrillPipe": {**EB702D, "oem_ram_type": "ISR"}})
+    path = edited({"DrillPipe": {**EB702D, "oem_ram_type": "SBR"}})
     assert _drill_pipe_errors(path) == []
     pipe = load_workbook(path).parameters.drill_pipe
-    assert pipe.shear_method == "cameron_eb702d" and pipe.oem_ram_type == "ISR"
+    assert pipe.shear_method == "cameron_eb702d" and pipe.oem_ram_type == "SBR"
 
 
 def test_eb702d_refuses_an_ambiguous_or_missing_c3(edited):
-    errs = _drill_pipe_errors(edited({"DrillPipe": {**EB702D, "oem_ram_type": "SBR"}}))
+    errs = _drill_pipe_errors(edited({"DrillPipe": {**EB702D, "oem_ram_type": "ISR"}}))
     cell = f"DrillPipe!B{row_of('DrillPipe', 'oem_ram_type')}"
     assert len(errs) == 1 and errs[0].startswith(cell)
     assert "differs between revisions" in errs[0] and "does not guess" in errs[0]

@@ -21,7 +21,12 @@ from bopreport.compliance.requirement import (
     minimum_operating_available,
 )
 from bopreport.constants import INCH, LB_PER_FT, PSI
-from bopreport.hydraulics.shear import SHEAR_SOURCES, eb702d_c3, peak_shear_force
+from bopreport.hydraulics.shear import (
+    SHEAR_SOURCES,
+    eb702d_c3,
+    eb702d_weight,
+    peak_shear_force,
+)
 from bopreport.outcome import (
     AccumulatorCheck,
     AccumulatorSizing,
@@ -181,9 +186,15 @@ def _shear_constants(params: Parameters, method: str) -> str:
     pipe, cyl = params.drill_pipe, params.cylinder
     if method == "cameron_eb702d":
         e = eb702d_c3(pipe)
+        w = eb702d_weight(pipe) / LB_PER_FT
+        weight = (
+            f"w = {w:.4g} lb/ft"
+            if pipe.nominal_weight
+            else f"w' = 2.92 (OD^2 - ID^2) = {w:.4g} lb/ft (no nominal weight given)"
+        )
         return (
             f"C3 = {e.c3:g} ({e.ram_type or 'ram type not named'} {e.grade}; {e.edition}; "
-            f"{e.source}); w = {pipe.nominal_weight / LB_PER_FT:.4g} lb/ft, sigma_y = "
+            f"{e.source}); {weight}, sigma_y = "
             f"{pipe.yield_strength / PSI / 1e3:.4g} ksi, A_close = "
             f"{cyl.close_area / INCH**2:.4g} in^2, CR = {cyl.closing_ratio:.3g}"
         )

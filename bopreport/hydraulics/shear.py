@@ -208,13 +208,11 @@ def peak_shear_force(pipe, close_area: float, well_pressure: float = 0.0) -> flo
             )
         return p * close_area
     if method == "cameron_eb702d":
-        if not pipe.nominal_weight > 0.0:
-            raise ValueError("shear_method cameron_eb702d needs nominal_weight")
         try:
             entry = eb702d_c3(pipe)
         except KeyError as exc:
             raise ValueError(exc.args[0]) from None
-        return cameron_eb702d_force(pipe.nominal_weight, pipe.yield_strength, entry.c3)
+        return cameron_eb702d_force(eb702d_weight(pipe), pipe.yield_strength, entry.c3)
     if method == "given":
         if pipe.shear_force is None or not pipe.shear_force > 0.0:
             raise ValueError("shear_method given needs a positive shear_force")
@@ -293,9 +291,11 @@ CAMERON_EB702D = Correlation(
     "P = C3 w sigma_y / A_close + p_w / CR",
     "Cameron Engineering Bulletin EB 702 D (nominal-weight method), as applied in a public "
     "shear verification package for a Cameron U 13-5/8 in ISR (secondary)",
-    note="C3 depends on ram type, pipe grade and the bulletin revision (two revisions give "
-    "0.18 and 0.19 for S-135 in shearing-blind rams); sigma_y is the grade's minimum yield "
-    "or, where the package says so, the actual yield (135 or 165 ksi for S-135).",
+    note="C3 depends on the ram group (shearing blind rams; ISR, DS, DSI, DVS, Super Shear), "
+    "the pipe grade and the bulletin revision (ISR S-135 reads 0.18 in a 2018 verification "
+    "package and 0.19 in a public lookup); sigma_y is the grade's minimum yield or, where "
+    "the package says so, the actual yield (135 or 165 ksi for S-135). Without a nominal "
+    "weight, w' = 2.92 (OD^2 - ID^2) lb/ft (OD, ID in inches).",
 )
 
 
@@ -316,14 +316,40 @@ class C3Entry:
         return f"{self.bulletin}, revision {self.revision or 'not stated by the source'}"
 
 
-_PACKAGE = "public shear verification package, Cameron U 13-5/8 in ISR (secondary)"
-_UNKNOWN_REVISION = "not identified (issue 13 facts, secondary)"
+_PACKAGE = "public shear verification package (2018), Cameron U 13-5/8 in ISR (secondary)"
+_LOOKUP = (
+    "public C3 lookup of an open-source shear tool (OTC Solutions shear tools, as the audit "
+    "of the standards data read it; secondary, not checked against the bulletin)"
+)
+_UNKNOWN_REVISION = "not identified (secondary sources disagree)"
+# EB 702 D groups the rams in two: shearing blind rams (SBR) and the others (ISR, DS, DSI,
+# DVS, Super Shear), each with one C3 per grade E-75, L-80, X-95, G-105, P-110, Q-125,
+# S-135 as the public lookup gives them.
+_GRADES = ("E-75", "L-80", "X-95", "G-105", "P-110", "Q-125", "S-135")
+_SBR_C3 = (0.33, 0.31, 0.30, 0.24, 0.24, 0.24, 0.23)
+_TYPE_B_C3 = (0.28, 0.26, 0.25, 0.22, 0.22, 0.22, 0.19)
+TYPE_B_RAMS = ("ISR", "DS", "DSI", "DVS", "Super Shear")
 C3_TABLE: tuple[C3Entry, ...] = (
-    C3Entry("ISR", "S-135", 0.18, "EB 702 D", "", _PACKAGE),
-    # Two revisions give different values; which revision gives which was not identified,
-    # so neither row can be picked: the lookup refuses and asks for the bulletin's value.
-    C3Entry("SBR", "S-135", 0.18, "EB 702 D", _UNKNOWN_REVISION, "issue 13 facts (secondary)"),
-    C3Entry("SBR", "S-135", 0.19, "EB 702 D", _UNKNOWN_REVISION, "issue 13 facts (secondary)"),
+    tuple(
+        C3Entry("SBR", g, c3, "EB 702 D", "", _LOOKUP)
+        for g, c3 in zip(_GRADES, _SBR_C3, strict=True)
+    )
+    + tuple(
+        C3Entry(
+            ram,
+            g,
+            c3,
+            "EB 702 D",
+            _UNKNOWN_REVISION if (ram, g) == ("ISR", "S-135") else "",
+            _LOOKUP,
+        )
+        for ram in TYPE_B_RAMS
+        for g, c3 in zip(_GRADES, _TYPE_B_C3, strict=True)
+    )
+    # ISR S-135 reads 0.18 in the 2018 verification package and 0.19 in the lookup; which
+    # revision of the bulletin gives which was not identified, so neither row can be
+    # picked: the lookup refuses and asks for the value of the user's bulletin revision.
+    + (C3Entry("ISR", "S-135", 0.18, "EB 702 D", _UNKNOWN_REVISION, _PACKAGE),)
 )
 
 
@@ -357,12 +383,13 @@ def cameron_c3(ram_type: str, grade: str, revision: str | None = None) -> C3Entr
         picked = [e for e in rows if revision and _revision_matches(e, revision)]
         if len({e.c3 for e in picked}) == 1:
             return picked[0]
-        values = " vs ".join(f"{e.c3:g}" for e in rows)
+        values = " vs ".join(f"{e.c3:g} ({e.source.split(' (')[0]})" for e in rows)
         bulletins = ", ".join(sorted({e.bulletin for e in rows}))
         raise ValueError(
             f"C3 for {ram_type} {grade} differs between revisions of {bulletins} ({values}) "
             "and which revision gives which is not known, so bopreport does not guess: "
-            "enter oem_c3 from your copy of the bulletin, with shear_bulletin_revision"
+            "enter oem_c3 from your copy of the bulletin, with shear_bulletin_revision "
+            "naming its revision"
         )
     return rows[0]
 
@@ -383,6 +410,29 @@ def eb702d_c3(pipe) -> C3Entry:
             "entered (DrillPipe.oem_c3)",
         )
     return cameron_c3(pipe.oem_ram_type, pipe.grade, pipe.shear_bulletin_revision or None)
+
+
+# The bulletin's dimensional form of the weight for pipe without a nominal weight (casing,
+# tubing): w' = 2.92 (OD^2 - ID^2) lb/ft, OD and ID in inches (thesis eq. 53-54). Plain-end
+# steel (0.2836 lb/in^3) weighs 2.67 (OD^2 - ID^2) lb/ft (API 5C3's 10.68 (D - t) t); the
+# 2.92 is about 9 % more, the ratio of a drill pipe's nominal to its plain-end weight
+# (5 in 19.5 lb/ft: 19.5 / 17.95), so it errs on the side of a larger force.
+DIMENSIONAL_WEIGHT_FACTOR = 2.92  # [lb/ft per in^2]
+
+
+def dimensional_weight(od: float, id_: float) -> float:
+    """w' = 2.92 (OD^2 - ID^2) lb/ft, SI in (OD, ID [m]) and out [kg/m]."""
+    if not od > id_ >= 0.0:
+        raise ValueError("the dimensional weight needs OD > ID >= 0")
+    return DIMENSIONAL_WEIGHT_FACTOR * ((od / INCH) ** 2 - (id_ / INCH) ** 2) * LB_PER_FT
+
+
+def eb702d_weight(pipe) -> float:
+    """The weight per length [kg/m] shear_method cameron_eb702d multiplies C3 by: the
+    nominal weight, else the dimensional w' = 2.92 (OD^2 - ID^2) lb/ft."""
+    if pipe.nominal_weight and pipe.nominal_weight > 0.0:
+        return pipe.nominal_weight
+    return dimensional_weight(pipe.outer_diameter, pipe.inner_diameter)
 
 
 def cameron_eb702d_force(weight: float, yield_strength: float, c3: float) -> float:

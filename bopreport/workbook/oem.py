@@ -121,8 +121,8 @@ def eb702d_constants(c: Context) -> list[Issue]:
             "shear_bulletin_revision",
             f"shear_bulletin_revision is required with an entered "
             f"{c.other('DrillPipe', 'oem_c3')} for shear_method cameron_eb702d: C3 differs "
-            "between revisions of the bulletin (0.18 vs 0.19 for S-135 in shearing-blind "
-            "rams), so the report must say which one the value is from",
+            "between revisions of the bulletin (ISR S-135: 0.18 vs 0.19), so the report must "
+            "say which one the value is from",
         )
     if c.reported("DrillPipe", "oem_ram_type", "grade", "shear_bulletin_revision"):
         return []

@@ -866,13 +866,14 @@ DRILL_PIPE = ParameterSheet(
         Key(
             "nominal_weight",
             "float",
-            "Nominal weight per length.",
+            "Nominal weight per length (cameron_eb702d: blank uses the dimensional "
+            "w' = 2.92 (OD^2 - ID^2) lb/ft).",
             "linear_density",
             "ppf",
             default=None,
             valid=POS,
             open_low=True,
-            required_when=when(present=True, shear_method=("oem_nominal_weight", "cameron_eb702d")),
+            required_when=when(present=True, shear_method="oem_nominal_weight"),
         ),
         Key("grade", "str", "Steel grade (E-75, X-95, G-105, S-135 ...).", default=""),
         Key(
