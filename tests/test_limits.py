@@ -90,8 +90,10 @@ def test_wording_follows_the_sources():
             assert r.wording == "shall"  # the compilation's quote of the 4th edition
         if r.standard == "API Spec 16D" and r.edition == ED16D_2:
             assert r.wording == "should"  # the checklists' wording
-        if r.edition in (ED53_5,):
-            assert r.evidence == "none"  # no public text of the 5th edition found
+        if r.edition in (ED53_5, ED16D_3):
+            # no public text of the 5th / 3rd edition found: the earlier edition's number,
+            # assumed unchanged, is marked alike (docs/standards.md, evidence "none")
+            assert r.evidence == "none"
 
 
 def test_surface_ram_30_s():
