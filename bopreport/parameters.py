@@ -125,6 +125,10 @@ class Supply:
     # issue 11.1: minimum operating pressure for a low-pressure seal (OEM); seal pressure
     # MOPFLPS + p_well / closing ratio when given and seal_pressure is not
     mopflps: float | None = si("Pa", None)
+    # the pump recharge check (API Std 53 5th ed. 6.3.5): the pumps' combined output, and
+    # the output left with the largest pump system lost (constant-delivery pumps)
+    pump_flow_all: float | None = si("m^3/s", None)
+    pump_flow_one_lost: float | None = si("m^3/s", None)
 
     def missing_bank_inputs(self) -> list[str]:
         """Names of the bank inputs not given (empty: the bank is fully described)."""
@@ -368,6 +372,10 @@ class StackFunction:
     well_control: bool = True  # in the well-control sequence (16D 3rd ed. Annex C Method C)
     simulated: bool = False
     source: str = ""
+    # the function's own rated working pressure (blank: the stack's), which its RWP / CR
+    # floor uses, and the pressure it needs to close (an annular's, from the OEM)
+    rated_pressure: float | None = si("Pa", None)
+    pressure_to_close: float | None = si("Pa", None)
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,7 @@ SI_UNITS: dict[str, str] = {
     "stiffness": "N/m",
     # issue 10.2: a hose's volumetric expansion per unit pressure and length
     "volume_expansion": "m**2/Pa",
+    "volume_flow": "m**3/s",
 }
 
 # How each SI unit is written for people (workbook, report).
@@ -54,6 +55,7 @@ SI_DISPLAY: dict[str, str] = {
     "damping": "N s/m",
     "stiffness": "N/m",
     "volume_expansion": "m^2/Pa",
+    "volume_flow": "m^3/s",
 }
 
 # Units offered in the template's drop-downs, per dimension (any other unit of the
@@ -76,6 +78,7 @@ COMMON_UNITS: dict[str, tuple[str, ...]] = {
     "damping": ("N s/m", "kN s/m", "lbf s/in"),
     "stiffness": ("N/m", "kN/m", "N/mm", "lbf/in"),
     "volume_expansion": ("cm^3/(m MPa)", "cm^3/(ft kpsi)", "in^3/(ft psi)"),
+    "volume_flow": ("gal/min", "L/min", "m^3/s"),
 }
 
 # Spellings people type that pint does not know, or reads otherwise.

@@ -365,3 +365,82 @@ def test_functions_sheet_rules(tmp_path):
     text = " | ".join(f"{i.cell} {i.message}" for i in issues)
     assert "close_volume is required for 'Blind rams'" in text
     assert "more than one row says simulated = yes" in text
+
+
+# =========================================================================== 16D 2nd ed. A, B
+# Source: the public port of the API 16D 2nd ed. sizing workbook (secondary; docs/
+# standards.md): usable fraction per unit of gas volume min(pressure-limited / 1.0,
+# volume-limited / 1.5) for Method A (ideal gas) and / 1.4 for Method B (real nitrogen),
+# isothermal. Pressure-limited: the gas law between charge and the minimum pressure,
+# p0 (1/p_min - 1/p_charge) for an ideal gas; volume-limited: 1 - V_charge / V_precharge,
+# 1 - p0/p_charge for an ideal gas, 1 - rho0/rho_charge for real nitrogen. The port's
+# defaults: 85 F, charge 3000 psig, precharge 1700 psig, MOP 1958 psig, 11 gal bottles,
+# 26.36 gal required -> 9 and 9 bottles; 16D 3rd ed. Example 6 (precharge 1624 psig,
+# 10 gal bottles) -> Method A 10 bottles. The expected counts below come from the
+# closed forms evaluated here, not from the tool.
+
+EXAMPLE_6_FUNCTIONS = (
+    fn("annular", 9.81, kind="annular"),
+    fn("shear ram", 12.2, closing_ratio=21.1, mopflps=1500 * PSI),
+    fn("pipe ram", 3.5, well_control=False),
+    fn("valve", 0.85, kind="valve", well_control=False),
+)  # 26.36 gal in all
+
+
+def _second_edition(precharge_psig: float, bottle_gal: float):
+    bank = Bottles(
+        3000 * PSI,
+        precharge_psig * PSI,
+        bottle_gal * US_GAL,
+        None,
+        tuple(fahrenheit(f) for f in (70.0, 85.0, 100.0)),  # type: ignore[arg-type]
+    )
+    sizing = size_stack(EXAMPLE_6_FUNCTIONS, bank, 5000 * PSI, {"MOP given": 1958 * PSI})
+    return {r.method: r for r in sizing.rows if r.method in ("16d2_a", "16d2_b", "rp53")}
+
+
+def _ideal_fractions(precharge_psig: float) -> tuple[float, float]:
+    atm = P_ATM / PSI
+    p0, p1, p2 = precharge_psig + atm, 3000.0 + atm, 1958.0 + atm
+    return p0 * (1.0 / p2 - 1.0 / p1), 1.0 - p0 / p1
+
+
+def _real_fractions(precharge_psig: float) -> tuple[float, float]:
+    t = fahrenheit(85.0)
+    rho = [
+        nitrogen_property("Dmass", "P", (p + P_ATM / PSI) * PSI, "T", t)
+        for p in (precharge_psig, 3000.0, 1958.0)
+    ]
+    return rho[0] * (1.0 / rho[2] - 1.0 / rho[1]), 1.0 - rho[0] / rho[1]
+
+
+def test_16d2_port_defaults_9_and_9_bottles():
+    rows = _second_edition(1700.0, 11.0)
+    assert sum(f.close_volume for f in EXAMPLE_6_FUNCTIONS) / US_GAL == pytest.approx(26.36)
+    pl, vl = _ideal_fractions(1700.0)  # 0.3004, 0.4312: volume / 1.5 = 0.2875 governs
+    a = min(pl, vl / 1.5)
+    assert a == vl / 1.5
+    assert math.ceil(26.36 / (11.0 * a)) == 9  # 8.34 bottles
+    assert rows["16d2_a"].bottles_needed == 9 and rows["16d2_a"].limited_by == "volume"
+    assert rows["16d2_a"].usable_per_bottle / US_GAL == pytest.approx(11.0 * a, rel=1e-9)
+    pl, vl = _real_fractions(1700.0)
+    b = min(pl, vl / 1.4)
+    assert math.ceil(26.36 / (11.0 * b)) == 9
+    assert rows["16d2_b"].bottles_needed == 9
+    assert rows["16d2_b"].usable_per_bottle / US_GAL == pytest.approx(11.0 * b, rel=1e-6)
+    # the slip this replaces, pressure-limited / 1.5, asked 12: the RP 53 rule's count
+    assert math.ceil(26.36 / (11.0 * pl_ideal_over(1700.0, 1.5))) == 12
+    assert rows["rp53"].bottles_needed == 12
+
+
+def pl_ideal_over(precharge_psig: float, factor: float) -> float:
+    return _ideal_fractions(precharge_psig)[0] / factor
+
+
+def test_16d2_method_a_on_example_6_is_10_bottles():
+    rows = _second_edition(1624.0, 10.0)
+    pl, vl = _ideal_fractions(1624.0)  # 0.2871, 0.4564 / 1.5 = 0.3043: pressure governs
+    assert pl < vl / 1.5
+    assert math.ceil(26.36 / (10.0 * pl)) == 10  # 9.18 bottles
+    assert rows["16d2_a"].bottles_needed == 10 and rows["16d2_a"].limited_by == "pressure"
+    assert rows["16d2_a"].design_factor == "1.0 pressure / 1.5 volume"

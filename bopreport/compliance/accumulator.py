@@ -54,11 +54,14 @@ from bopreport.simulation.scenarios import CLOSING, OPENING
 
 # 200 psi above precharge after the functions, pumps off: the rule of the former 30 CFR
 # 250.735(a), whose sentence was removed in May 2019 (84 FR 21981; the current text defers
-# to API Std 53). Kept as a conservative default criterion, not as a current requirement.
+# to API Std 53), and industry practice of the API RP 53 era (the close-all + 50 % rule
+# with the bank left 200 psi above precharge, as drilling handbooks restate it). Kept as a
+# conservative default criterion, not as a current requirement.
 PRECHARGE_MARGIN_BSEE = 200.0 * PSI  # [Pa]
 PRECHARGE_MARGIN_SOURCE = (
-    "200 psi above precharge: former 30 CFR 250.735(a), removed May 2019 (84 FR 21981); "
-    "kept as a conservative default, not a current regulatory requirement"
+    "200 psi above precharge: former 30 CFR 250.735(a), removed May 2019 (84 FR 21981), and "
+    "industry practice of the API RP 53 era (drilling handbooks, secondary); kept as a "
+    "conservative default, not a current regulatory requirement"
 )
 
 SEQUENCES = ("close", "close_open_close")

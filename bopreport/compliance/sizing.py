@@ -7,10 +7,11 @@ CoolProp through :class:`bopreport.hydraulics.gas.Bank` or :func:`nitrogen_prope
 ``rp53``    legacy API RP 53 rule: usable fluid, pumps off, from charge to the   secondary
             minimum pressure, to close every function on the bank + 50 %
             (ideal gas, isothermal at the bank temperature)
-``16d2_a``  API Spec 16D 2nd ed. Method A: ideal gas (Boyle), required volume     secondary
-            = max(total close, total open) x 1.5
-``16d2_b``  API Spec 16D 2nd ed. Method B: real nitrogen, isothermal, required   secondary
-            volume = max(total close, total open) x 1.4
+``16d2_a``  API Spec 16D 2nd ed. Method A: ideal gas (Boyle), isothermal; per     secondary
+            unit of gas volume min(pressure-limited, volume-limited / 1.5), for
+            max(total close, total open)
+``16d2_b``  API Spec 16D 2nd ed. Method B: real nitrogen, isothermal; per unit   secondary
+            of gas volume min(pressure-limited, volume-limited / 1.4)
 ``16d3_b``  API Spec 16D 3rd ed. Annex C Method B, drawdown: charged at pump      secondary
             stop (= the control system's RWP), isothermal; per unit of gas
             volume min(rho0 (1/rho2 - 1/rho1), (1 - rho0/rho1) / 1.4)
@@ -18,6 +19,10 @@ CoolProp through :class:`bopreport.hydraulics.gas.Bank` or :func:`nitrogen_prope
             (0.9 RWP), isentropic discharge; min(rho0 (1/rho2 - 1/rho1),
             1 - rho0/rho1) / 1.1, functional volume of the well-control functions
 ==========  =================================================================  ==========
+
+Pressure-limited: the fluid between charge and the minimum pressure (all the stored
+fluid when the bottle empties first); volume-limited: the fluid stored at charge,
+1 - V_charge / V_precharge. Each row records which branch governed (``limited_by``).
 
 The 3rd-edition methods run at the low, normal and high temperature: the bottles are
 precharged at the normal temperature (gas density rho0 fixed thereafter), rho1 is the
@@ -31,12 +36,20 @@ inputs and no number.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
-from bopreport.compliance.accumulator import usable_volume
-from bopreport.constants import P_ATM, PSI
+from bopreport.compliance.accumulator import precharge_at_temperature, usable_volume
+from bopreport.constants import P_ATM, PSI, US_GAL
 from bopreport.hydraulics.gas import Bank, nitrogen_property
-from bopreport.outcome import AccumulatorSizing, ShearCheck, SizingFunction, SizingRow
+from bopreport.outcome import (
+    AccumulatorSizing,
+    BankCheck,
+    PrechargeOptimum,
+    ShearCheck,
+    SizingFunction,
+    SizingRow,
+)
 from bopreport.parameters import Parameters, StackFunction
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, OPENING
@@ -73,6 +86,8 @@ class Bottles:
     installed: int | None
     temperatures: tuple[float | None, float | None, float | None]  # low, normal, high
     atmospheric_pressure: float = P_ATM
+    pump_flow_all: float | None = None  # [m^3/s] all pump systems
+    pump_flow_one_lost: float | None = None  # [m^3/s] the largest pump system lost
 
     def missing(self, *, three_temperatures: bool = False) -> list[str]:
         names = {
@@ -118,10 +133,12 @@ def bottles_for(required: float, usable_per_bottle: float) -> int | None:
 
 def function_mop(f: SizingFunction, rwp: float, with_seal: bool) -> float | None:
     """A function's minimum operating pressure [Pa]: RWP / CR, plus MOPFLPS when
-    ``with_seal`` (Method C's 'MOPFLPS + P_well / CR'); None without the data."""
+    ``with_seal`` (Method C's 'MOPFLPS + P_well / CR'); None without the data. RWP is
+    the function's own rated pressure when given, else the stack's ``rwp``."""
     if f.closing_ratio is None:
         return f.mopflps if with_seal else None
-    return rwp / f.closing_ratio + ((f.mopflps or 0.0) if with_seal else 0.0)
+    rated = f.rated_pressure if f.rated_pressure is not None else rwp
+    return rated / f.closing_ratio + ((f.mopflps or 0.0) if with_seal else 0.0)
 
 
 # --------------------------------------------------------------------------- per method
@@ -150,7 +167,10 @@ def _row(method: str, **kw) -> SizingRow:
 
 
 def _boyle_rows(
-    functions: tuple[SizingFunction, ...], b: Bottles, p_min: float | None
+    functions: tuple[SizingFunction, ...],
+    b: Bottles,
+    p_min: float | None,
+    methods: tuple[str, ...] = ("rp53", "16d2_a", "16d2_b"),
 ) -> list[SizingRow]:
     """The rules that size from usable fluid per bottle: RP 53, 16D 2nd ed. A and B."""
     close, opened = total_close(functions), total_open(functions)
@@ -160,11 +180,15 @@ def _boyle_rows(
         ("16d2_a", "isothermal", FACTOR_16D2_A),
         ("16d2_b", "real", FACTOR_16D2_B),
     ):
+        if method not in methods:
+            continue
         fvr = close if method == "rp53" or opened is None else max(close, opened)
         law = "ideal gas, isothermal" if model == "isothermal" else "real N2, isothermal"
         common = {
             "gas_law": law,
-            "design_factor": f"{factor:g}",
+            "design_factor": f"{factor:g} on the demand"
+            if method == "rp53"
+            else f"1.0 pressure / {factor:g} volume",
             "functional_volume": fvr,
             "temperature": b.temperatures[1],
             "temperature_label": "normal",
@@ -186,7 +210,20 @@ def _boyle_rows(
             model,
             atmospheric_pressure=b.atmospheric_pressure,
         )
-        usable = usable_volume(bank, p_min) / factor  # type: ignore[arg-type]
+        pressure_limited = usable_volume(bank, p_min)  # type: ignore[arg-type]
+        if method == "rp53":
+            # close all + 50 %: the reserve multiplies the demand, i.e. divides the
+            # pressure-limited fluid
+            usable, limited, applied = pressure_limited / factor, "pressure", factor
+        else:
+            # 16D 2nd ed. (public ports of its workbook): usable fraction
+            # min(pressure-limited / 1.0, volume-limited / factor), volume-limited the
+            # fluid stored at charge, 1 - V_charge / V_precharge (the gas law between
+            # precharge and charge)
+            volume_limited = bank.stored_volume / factor
+            limited = "pressure" if pressure_limited <= volume_limited else "volume"
+            usable = min(pressure_limited, volume_limited)
+            applied = 1.0 if limited == "pressure" else factor
         n = bottles_for(fvr, usable)
         rows.append(
             _row(
@@ -194,6 +231,8 @@ def _boyle_rows(
                 usable_per_bottle=usable,
                 required_gas_volume=None if n is None else fvr / usable * b.bottle_volume,
                 bottles_needed=n,
+                limited_by=limited if n is not None else "",
+                factor_applied=applied if n is not None else None,
                 **common,
             )
         )
@@ -220,10 +259,15 @@ def annex_c_efficiency(
 
 
 def _annex_c_rows(
-    functions: tuple[SizingFunction, ...], b: Bottles, p_min: dict[str, float | None]
+    functions: tuple[SizingFunction, ...],
+    b: Bottles,
+    p_min: dict[str, float | None],
+    methods: tuple[str, ...] = ("16d3_b", "16d3_c"),
 ) -> list[SizingRow]:
     rows = []
     for method in ("16d3_b", "16d3_c"):
+        if method not in methods:
+            continue
         drawdown = method == "16d3_b"
         fvr = total_close(functions, well_control_only=not drawdown)
         pc = (
@@ -261,6 +305,9 @@ def _annex_c_rows(
             usable = eff * b.bottle_volume if eff > 0.0 else 0.0  # type: ignore[operator]
             n = bottles_for(fvr, usable)
             limited = "pressure" if pl <= (vl / FACTOR_16D3_B if drawdown else vl) else "volume"
+            applied = (
+                (1.0 if limited == "pressure" else FACTOR_16D3_B) if drawdown else FACTOR_16D3_C
+            )
             rows.append(
                 _row(
                     method,
@@ -269,6 +316,8 @@ def _annex_c_rows(
                     usable_per_bottle=usable,
                     required_gas_volume=None if n is None else fvr / eff,
                     bottles_needed=n,
+                    limited_by=limited if n is not None else "",
+                    factor_applied=applied if n is not None else None,
                     message=f"{limited}-limited"
                     if n is not None
                     else "the bank delivers nothing at these pressures",
@@ -287,19 +336,32 @@ def minimum_pressures(
     """The minimum pressure each method discharges to, and which candidate governs 16d3_c.
 
     ``candidates``: named pressures the bank must still supply (the workbook's minimum
-    operating pressure, the shear requirement ...). The Annex C Method B floor adds every
-    function's RWP / CR, Method C's every well-control function's MOPFLPS + RWP / CR.
+    operating pressure, the shear requirement ...). Every floor adds each function's
+    pressure to close (Method C: of the well-control functions); the Annex C Method B
+    floor adds every function's RWP / CR, Method C's every well-control function's
+    MOPFLPS + RWP / CR, RWP the function's own rated pressure when given.
     """
     base = {k: v for k, v in candidates.items() if v is not None}
     b = dict(base)
     c = dict(base)
     for f in functions:
+        if f.pressure_to_close is not None:
+            base[f"{f.name}: pressure to close"] = f.pressure_to_close
+            b[f"{f.name}: pressure to close"] = f.pressure_to_close
+            if f.well_control:
+                c[f"{f.name}: pressure to close"] = f.pressure_to_close
+    for f in functions:
+        own = "own RWP" if f.rated_pressure is not None else "RWP"
         mop_b = function_mop(f, rwp, with_seal=False)
         if mop_b is not None:
-            b[f"{f.name}: RWP / CR"] = mop_b
+            b[f"{f.name}: {own} / CR"] = mop_b
         mop_c = function_mop(f, rwp, with_seal=True) if f.well_control else None
         if mop_c is not None:
-            what = "MOPFLPS + RWP / CR" if f.mopflps is not None else "RWP / CR (no MOPFLPS given)"
+            what = (
+                f"MOPFLPS + {own} / CR"
+                if f.mopflps is not None
+                else f"{own} / CR (no MOPFLPS given)"
+            )
             c[f"{f.name}: {what}"] = mop_c
     floors: dict[str, float | None] = {
         "rp53": max(base.values(), default=None),
@@ -318,8 +380,7 @@ def size_stack(
 ) -> AccumulatorSizing:
     """Every method side by side; the governing one needs the most bottles."""
     floors, basis = minimum_pressures(functions, rwp, candidates)
-    rows = _boyle_rows(functions, bottles, floors["rp53"])
-    rows += _annex_c_rows(functions, bottles, floors)
+    rows = _all_rows(functions, bottles, floors)
     counted = [r for r in rows if r.bottles_needed is not None]
     top = max(counted, key=lambda r: r.bottles_needed or 0, default=None)
     rows = [r if r is not top else SizingRow(**{**r.__dict__, "governs": True}) for r in rows]
@@ -331,8 +392,226 @@ def size_stack(
     )
     notes = _precharge_notes(bottles)
     return AccumulatorSizing(
-        functions, tuple(rows), floors["16d3_c"], basis, governing, tuple(notes)
+        functions,
+        tuple(rows),
+        floors["16d3_c"],
+        basis,
+        governing,
+        tuple(notes),
+        precharge_optima(functions, bottles, floors),
+        (high_temperature_precharge(bottles), *pump_recharge(bottles)),
     )
+
+
+def _all_rows(
+    functions: tuple[SizingFunction, ...],
+    b: Bottles,
+    floors: dict[str, float | None],
+    methods: tuple[str, ...] = tuple(LABELS),
+) -> list[SizingRow]:
+    boyle = _boyle_rows(functions, b, floors["rp53"], methods)
+    return boyle + _annex_c_rows(functions, b, floors, methods)
+
+
+# --------------------------------------------------------------------------- precharge
+
+# The floor each method discharges to (the key of minimum_pressures' floors).
+_FLOOR_OF = {"rp53": "rp53", "16d2_a": "rp53", "16d2_b": "rp53", "16d3_b": "16d3_b"}
+_FLOOR_OF["16d3_c"] = "16d3_c"
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+def _per_bottle(rows: list[SizingRow], methods: tuple[str, ...]) -> float:
+    """The worst row's usable fluid per bottle over its demand [1/bottle] (0: none)."""
+    ratios = [
+        (r.usable_per_bottle or 0.0) / r.functional_volume
+        for r in rows
+        if r.method in methods and r.functional_volume
+    ]
+    return min(ratios, default=0.0)
+
+
+def _maximise(f: Callable[[float], float], lo: float, hi: float, iterations: int = 32) -> float:
+    """Golden-section search of a unimodal f on [lo, hi] (to 2e-7 of the span). Each
+    method's usable fraction is min(pressure-limited, volume-limited / factor): the first
+    rises with the
+    precharge, the second falls, so the minimum of them (and of several such) has one
+    peak."""
+    a, b = lo, hi
+    c, d = b - _GOLDEN * (b - a), a + _GOLDEN * (b - a)
+    fc, fd = f(c), f(d)
+    for _ in range(iterations):
+        if fc >= fd:
+            b, d, fd = d, c, fc
+            c = b - _GOLDEN * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + _GOLDEN * (b - a)
+            fd = f(d)
+    best = (a + b) / 2.0
+    return hi if f(hi) >= f(best) else best
+
+
+def precharge_optima(
+    functions: tuple[SizingFunction, ...], b: Bottles, floors: dict[str, float | None]
+) -> tuple[PrechargeOptimum, ...]:
+    """The precharge needing the fewest bottles, per method and for all together.
+
+    Precharge gauge at the normal temperature, searched between 1 % of the charge and
+    the method's minimum pressure (a precharge above it leaves fluid in the bottles that
+    the functions cannot use): the cap. ``capped`` says the optimum sits at the cap.
+    """
+    if b.missing() or b.charge_pressure is None:
+        return ()
+    groups: dict[str, tuple[str, ...]] = {}
+    caps: dict[str, float] = {}
+    for method, key in _FLOOR_OF.items():
+        floor = floors[key]
+        if floor is None:
+            continue
+        if method.startswith("16d3") and b.missing(three_temperatures=True):
+            continue
+        groups[method] = (method,)
+        charged = b.charge_pressure * (PUMP_START_FRACTION if method == "16d3_c" else 1.0)
+        caps[method] = min(floor, (1.0 - 1e-6) * charged)
+    if not groups:
+        return ()
+    groups["combined"] = tuple(m for m in groups)
+    caps["combined"] = min(caps.values())
+    out = []
+    for name, methods in groups.items():
+        cap = caps[name]
+
+        def value(p0: float, methods: tuple[str, ...] = methods) -> float:
+            trial = replace(b, precharge_pressure=p0)
+            return _per_bottle(_all_rows(functions, trial, floors, methods), methods)
+
+        lo = 0.01 * b.charge_pressure
+        if not cap > lo:
+            continue
+        best = _maximise(value, lo, cap)
+        rows = _all_rows(functions, replace(b, precharge_pressure=best), floors, methods)
+        counts = [r.bottles_needed for r in rows if r.method in methods]
+        needed = None if None in counts or not counts else max(counts)  # type: ignore[type-var]
+        out.append(
+            PrechargeOptimum(
+                name,
+                "all methods together" if name == "combined" else LABELS[name],
+                best,
+                cap,
+                best >= cap * (1.0 - 1e-6),
+                needed,
+            )
+        )
+    return tuple(out)
+
+
+HIGH_TEMPERATURE_SOURCE = (
+    "the precharge at the highest temperature must stay below the rated working pressure "
+    "(public ports of the API 16D workbooks check it; secondary)"
+)
+
+
+def high_temperature_precharge(b: Bottles) -> BankCheck:
+    """The sealed precharge heated to the high temperature (real nitrogen, constant
+    density) against the control system's RWP (the charge pressure)."""
+    name = "precharge at the high temperature below the RWP"
+    if b.missing(three_temperatures=True):
+        missing = ", ".join(b.missing(three_temperatures=True))
+        return BankCheck(
+            name,
+            None,
+            b.charge_pressure,
+            None,
+            "secondary",
+            HIGH_TEMPERATURE_SOURCE,
+            f"not checked: {missing} not given",
+        )
+    hot = precharge_at_temperature(
+        b.precharge_pressure,  # type: ignore[arg-type]
+        b.temperatures[1],  # type: ignore[arg-type]
+        b.temperatures[2],  # type: ignore[arg-type]
+        real_gas=True,
+        atmospheric_pressure=b.atmospheric_pressure,
+    )
+    rwp = b.charge_pressure
+    ok = hot < rwp  # type: ignore[operator]
+    return BankCheck(
+        name,
+        hot,
+        rwp,
+        ok,
+        "secondary",
+        HIGH_TEMPERATURE_SOURCE,
+        f"precharge {b.precharge_pressure / PSI:.0f} psig at "  # type: ignore[operator]
+        f"{b.temperatures[1] - 273.15:.0f} degC reads {hot / PSI:.0f} psig at "  # type: ignore[operator]
+        f"{b.temperatures[2] - 273.15:.0f} degC, {'below' if ok else 'NOT below'} the "  # type: ignore[operator]
+        f"RWP {rwp / PSI:.0f} psig (real N2, sealed bottle)",  # type: ignore[operator]
+    )
+
+
+PUMP_LIMITS = (("pump_flow_all", 15.0 * 60.0, "all pumps"),)
+PUMP_LIMITS += (("pump_flow_one_lost", 30.0 * 60.0, "the largest pump system lost"),)
+PUMP_SOURCE = (
+    "API Std 53 5th ed. 6.3.5 as public sources restate it: precharge to RWP in 15 min "
+    "with all pumps, 30 min with one pump system lost (secondary; not confirmed in the "
+    "standard's text)"
+)
+
+
+def recharge_volume(b: Bottles) -> float:
+    """Fluid [m^3] the pumps put into the installed bank from precharge to charge: real
+    nitrogen, isothermal at the normal temperature (the most fluid, so the longest time:
+    a gas warmed by the compression reaches the charge pressure with less)."""
+    bank = Bank(
+        b.precharge_pressure,  # type: ignore[arg-type]
+        b.charge_pressure,  # type: ignore[arg-type]
+        b.bottle_volume,  # type: ignore[arg-type]
+        b.temperatures[1],  # type: ignore[arg-type]
+        "real",
+        atmospheric_pressure=b.atmospheric_pressure,
+    )
+    return bank.stored_volume * (b.installed or 0)
+
+
+def pump_recharge(b: Bottles) -> tuple[BankCheck, ...]:
+    """Time to pump the installed bank from precharge to charge, per pump case."""
+    out = []
+    missing = b.missing() + ([] if b.installed else ["Supply.bottle_count"])
+    for key, limit, what in PUMP_LIMITS:
+        flow = getattr(b, key)
+        name = f"pump recharge, {what}"
+        if flow is None or missing:
+            gaps = ", ".join(missing + ([f"Supply.{key}"] if flow is None else []))
+            out.append(
+                BankCheck(
+                    name,
+                    None,
+                    limit,
+                    None,
+                    "secondary",
+                    PUMP_SOURCE,
+                    f"not checked: {gaps} not given",
+                )
+            )
+            continue
+        volume = recharge_volume(b)
+        t = volume / flow
+        ok = t <= limit
+        out.append(
+            BankCheck(
+                name,
+                t,
+                limit,
+                ok,
+                "secondary",
+                PUMP_SOURCE,
+                f"{volume / US_GAL:.1f} gal at {flow / US_GAL * 60.0:.1f} gal/min: "
+                f"{t / 60.0:.1f} min, {'within' if ok else 'OVER'} {limit / 60.0:.0f} min",
+            )
+        )
+    return tuple(out)
 
 
 def _precharge_notes(b: Bottles) -> list[str]:
@@ -390,6 +669,8 @@ def _functions(params: Parameters, results: dict[str, Result]) -> tuple[SizingFu
                 well_control=f.well_control,
                 simulated=f.simulated,
                 source=f.source or ("simulation" if f.simulated else ""),
+                rated_pressure=f.rated_pressure,
+                pressure_to_close=f.pressure_to_close,
             )
         )
     return tuple(out)
@@ -419,6 +700,8 @@ def stack_sizing(
         sup.bottle_volume,
         sup.bottle_count or None,
         (sup.sizing_temperature_low, sup.precharge_temperature, sup.sizing_temperature_high),
+        pump_flow_all=sup.pump_flow_all,
+        pump_flow_one_lost=sup.pump_flow_one_lost,
     )
     candidates: dict[str, float | None] = {
         "Supply.minimum_operating_pressure": sup.minimum_operating_pressure

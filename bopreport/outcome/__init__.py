@@ -34,6 +34,8 @@ from bopreport.outcome.measurements import (
 from bopreport.outcome.sizing import (
     AccumulatorCheck,
     AccumulatorSizing,
+    BankCheck,
+    PrechargeOptimum,
     RegulatoryQuantities,
     RegulatoryRow,
     SizingFunction,
@@ -50,6 +52,7 @@ from bopreport.outcome.studies import (
 __all__ = [
     "AccumulatorCheck",
     "AccumulatorSizing",
+    "BankCheck",
     "BuildResult",
     "CalibrationResult",
     "Check",
@@ -58,6 +61,7 @@ __all__ = [
     "FittedParameter",
     "MeasurementsResult",
     "OperatorPressureCheck",
+    "PrechargeOptimum",
     "PressureMargin",
     "RegulatoryQuantities",
     "RegulatoryRow",

@@ -115,6 +115,8 @@ class SizingFunction:
     well_control: bool
     simulated: bool
     source: str
+    rated_pressure: float | None = None  # [Pa] the function's own; None: the stack's
+    pressure_to_close: float | None = None  # [Pa]
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -128,6 +130,8 @@ class SizingFunction:
             "well_control": self.well_control,
             "simulated": self.simulated,
             "source": self.source,
+            "rated_pressure_pa": self.rated_pressure,
+            "pressure_to_close_pa": self.pressure_to_close,
         }
 
 
@@ -157,6 +161,8 @@ class SizingRow:
     governs: bool = False
     missing: tuple[str, ...] = ()
     message: str = ""
+    limited_by: str = ""  # "pressure" | "volume": the branch of the usable fraction that governed
+    factor_applied: float | None = None  # the design factor on that branch
 
     @property
     def passed(self) -> bool | None:
@@ -177,6 +183,8 @@ class SizingRow:
             "minimum_pressure_pa": self.minimum_pressure,
             "functional_volume_m3": self.functional_volume,
             "design_factor": self.design_factor,
+            "limited_by": self.limited_by,
+            "factor_applied": self.factor_applied,
             "usable_per_bottle_m3": self.usable_per_bottle,
             "required_gas_volume_m3": self.required_gas_volume,
             "bottles_needed": self.bottles_needed,
@@ -184,6 +192,54 @@ class SizingRow:
             "pass": self.passed,
             "governs": self.governs,
             "missing": list(self.missing),
+            "message": self.message,
+        }
+
+
+@dataclass(frozen=True)
+class PrechargeOptimum:
+    """The precharge (gauge [Pa], at the normal temperature) that needs the fewest bottles
+    by one method, or by all together (``method`` "combined"), capped at the minimum
+    pressure the method discharges to."""
+
+    method: str
+    label: str
+    precharge: float
+    cap: float
+    capped: bool
+    bottles_needed: int | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "method": self.method,
+            "label": self.label,
+            "precharge_pa": self.precharge,
+            "cap_pa": self.cap,
+            "capped": self.capped,
+            "bottles_needed": self.bottles_needed,
+        }
+
+
+@dataclass(frozen=True)
+class BankCheck:
+    """A check on the bank itself (precharge at the high temperature, pump recharge)."""
+
+    name: str
+    value: float | None  # the quantity checked [SI]
+    limit: float | None  # [SI]
+    passed: bool | None  # None: not checked (``message`` says which input is missing)
+    evidence: str
+    source: str
+    message: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "value": self.value,
+            "limit": self.limit,
+            "pass": self.passed,
+            "evidence": self.evidence,
+            "source": self.source,
             "message": self.message,
         }
 
@@ -198,6 +254,8 @@ class AccumulatorSizing:
     minimum_pressure_basis: str  # which candidate governed it
     governing: str  # label of the governing row, "" when none could be computed
     notes: tuple[str, ...] = ()
+    precharge_optima: tuple[PrechargeOptimum, ...] = ()
+    bank_checks: tuple[BankCheck, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -207,4 +265,6 @@ class AccumulatorSizing:
             "minimum_pressure_basis": self.minimum_pressure_basis,
             "governing": self.governing,
             "notes": list(self.notes),
+            "precharge_optima": [o.to_dict() for o in self.precharge_optima],
+            "bank_checks": [c.to_dict() for c in self.bank_checks],
         }

@@ -55,6 +55,18 @@ class SizingBlock:
     minimum_pressure: str
     governing: str
     notes: tuple[str, ...]
+    # method, precharge, cap, at the cap, bottles at the optimum
+    optima: tuple[tuple[str, ...], ...] = ()
+    # check, result, evidence, detail, source; and the result's CSS class
+    checks: tuple[tuple[str, ...], ...] = ()
+    check_classes: tuple[str, ...] = ()
+
+
+def _factor(r: SizingRow) -> str:
+    """The design factor and the branch of the usable fraction that governed."""
+    if not r.limited_by or r.factor_applied is None:
+        return r.design_factor
+    return f"{r.design_factor}; governed: {r.limited_by}-limited / {r.factor_applied:.1f}"
 
 
 def _bottles(r: SizingRow) -> str:
@@ -76,6 +88,8 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
             or_dash(f.open_volume, fmt_volume),
             DASH if f.closing_ratio is None else f"{f.closing_ratio:.3g}",
             or_dash(f.mopflps, fmt_pressure),
+            or_dash(f.rated_pressure, fmt_pressure),
+            or_dash(f.pressure_to_close, fmt_pressure),
             "yes" if f.well_control else "no",
             f.source or DASH,
         )
@@ -98,15 +112,35 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
                 or_dash(r.charged_pressure, fmt_pressure),
                 or_dash(r.minimum_pressure, fmt_pressure),
                 or_dash(r.functional_volume, fmt_volume),
-                r.design_factor,
+                _factor(r),
                 or_dash(r.usable_per_bottle, fmt_volume),
                 _bottles(r),
                 DASH if r.bottles_installed is None else str(r.bottles_installed),
                 status,
-                r.message,
+                "" if r.message == f"{r.limited_by}-limited" else r.message,
             )
         )
         classes.append({None: "info", True: "pass", False: "fail"}[r.passed])
+    optima = tuple(
+        (
+            o.label,
+            fmt_pressure(o.precharge),
+            fmt_pressure(o.cap),
+            "yes" if o.capped else "no",
+            DASH if o.bottles_needed is None else str(o.bottles_needed),
+        )
+        for o in s.precharge_optima
+    )
+    checks = tuple(
+        (
+            c.name,
+            {None: "not checked", True: "PASS", False: "FAIL"}[c.passed],
+            c.evidence,
+            c.message,
+            c.source,
+        )
+        for c in s.bank_checks
+    )
     return SizingBlock(
         functions,
         tuple(rows),
@@ -114,4 +148,7 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
         or_dash(s.minimum_pressure, fmt_pressure) + f" ({s.minimum_pressure_basis})",
         s.governing or "none: no method could be computed",
         s.notes,
+        optima,
+        checks,
+        tuple({None: "info", True: "pass", False: "fail"}[c.passed] for c in s.bank_checks),
     )

@@ -526,6 +526,31 @@ SUPPLY = ParameterSheet(
             source="OEM data sheet of the ram; the rule MOPFLPS + P_well / closing ratio is "
             "the practitioners' (secondary sources; docs/model.md section 3)",
         ),
+        # the pump recharge check of the stack sizing (API Std 53 5th ed. 6.3.5)
+        Key(
+            "pump_flow_all",
+            "float",
+            "Combined output of all accumulator pump systems (constant delivery), for the "
+            "recharge check: precharge to charge pressure in 15 min (Functions sheet).",
+            "volume_flow",
+            "gal/min",
+            default=None,
+            valid=POS,
+            open_low=True,
+            source="pump data sheet (electric and air pumps)",
+        ),
+        Key(
+            "pump_flow_one_lost",
+            "float",
+            "Pump output left with the largest pump system lost, for the recharge check: "
+            "precharge to charge pressure in 30 min.",
+            "volume_flow",
+            "gal/min",
+            default=None,
+            valid=POS,
+            open_low=True,
+            source="pump data sheet",
+        ),
     ),
 )
 
@@ -1543,6 +1568,28 @@ FUNCTIONS = TableSheet(
         ),
         Column("simulated", "bool", "This row is the simulated function.", default=False),
         Column("source", "str", "Where the row's data come from.", default=""),
+        Column(
+            "rated_pressure",
+            "float",
+            "The function's own rated working pressure (blank: the stack's RWP), for its "
+            "RWP / closing ratio (a 5K annular on a 10K stack).",
+            "pressure",
+            "psi",
+            default=None,
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+        ),
+        Column(
+            "pressure_to_close",
+            "float",
+            "Operating pressure the function needs to close (OEM data; an annular's "
+            "1,500 psi): the bank must still supply it.",
+            "pressure",
+            "psi",
+            default=None,
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+        ),
     ),
     required=False,
 )
