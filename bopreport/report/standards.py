@@ -114,8 +114,9 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
                 or_dash(r.functional_volume, fmt_volume),
                 _factor(r),
                 or_dash(r.usable_per_bottle, fmt_volume),
-                _bottles(r),
-                DASH if r.bottles_installed is None else str(r.bottles_installed),
+                _bottles(r)
+                + " / "
+                + (DASH if r.bottles_installed is None else str(r.bottles_installed)),
                 status,
                 "" if r.message == f"{r.limited_by}-limited" else r.message,
             )
