@@ -444,3 +444,32 @@ def test_16d2_method_a_on_example_6_is_10_bottles():
     assert math.ceil(26.36 / (10.0 * pl)) == 10  # 9.18 bottles
     assert rows["16d2_a"].bottles_needed == 10 and rows["16d2_a"].limited_by == "pressure"
     assert rows["16d2_a"].design_factor == "1.0 pressure / 1.5 volume"
+
+
+# =========================================================================== shear, West 2004
+# Source: the West Engineering Services Shear Ram Capabilities Study (MMS, 2004) regression
+# as an open-source shear calculator publishes it (secondary): F [kip] = C + A 0.577
+# sigma_eval Area + B elongation + 2 SD, band 135-200 ksi minimum yield: C -35.11,
+# A 0.630, B 4.489, SD 76.69, R^2 0.30. Worked here by hand for 5 in 19.5 lb/ft S-135
+# (wall 0.362 in, API 5DP), no tensile strength given (sigma_eval = 135 / 0.85 ksi),
+# elongation 15 %.
+
+
+def test_west_2004_by_hand_for_5_in_s135():
+    from bopreport.hydraulics.shear import west_2004_shear_force
+
+    area_in2 = math.pi / 4.0 * (5.0**2 - (5.0 - 2 * 0.362) ** 2)  # 5.275 in^2
+    sigma_ksi = 135.0 / 0.85  # 158.8 ksi
+    mean = -35.11 + 0.630 * 0.577 * sigma_ksi * area_in2 + 4.489 * 15.0  # 336.7 kip
+    total = mean + 2 * 76.69  # 490.1 kip
+    assert total == pytest.approx(490.1, abs=0.1)
+    est = west_2004_shear_force(area_in2 * INCH**2, 135e3 * PSI, 15.0)
+    assert est.force / (1e3 * LBF) == pytest.approx(total, rel=1e-9)
+    assert est.two_sd / (1e3 * LBF) == pytest.approx(153.38, rel=1e-9)
+    assert est.r_squared == 0.30 and est.sigma_basis == "yield / 0.85"
+    # a tensile strength given replaces yield / 0.85
+    uts = west_2004_shear_force(area_in2 * INCH**2, 135e3 * PSI, 15.0, 150e3 * PSI)
+    assert uts.sigma_basis == "tensile strength" and uts.force < est.force
+    # outside the one band with published constants it refuses (G-105: 105 ksi)
+    with pytest.raises(ValueError, match="not guessed"):
+        west_2004_shear_force(area_in2 * INCH**2, 105e3 * PSI, 15.0)

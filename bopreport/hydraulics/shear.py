@@ -281,9 +281,9 @@ class ShearProfile:
 # tests/test_standards_validation.py. As shear_method "cameron_eb702d" the simulation
 # takes the force C3 w sigma_y and applies p_w on the rod itself (the p_w / CR term).
 #
-# The West Engineering Services regression form (Shear Ram Capabilities Study for MMS,
-# 2004) is not offered: no public text with its form and constants was found, and no
-# constants are invented (docs/standards.md).
+# The West Engineering Services regression (Shear Ram Capabilities Study for MMS, 2004) is
+# offered as a secondary estimate, :func:`west_2004_shear_force`, in the one yield band
+# whose constants a public source gives (docs/standards.md); not as a shear_method.
 
 CAMERON_EB702D = Correlation(
     "Cameron_EB702D",
@@ -472,3 +472,85 @@ def cameron_eb702d_pressure(
         closing_ratio,
         c3,
     )
+
+
+# --------------------------------------------------------------------------- West 2004
+# The regression of the West Engineering Services Shear Ram Capabilities Study (for the
+# MMS, 2004) as an open-source shear calculator publishes it (secondary; the study's own
+# table was not seen):
+#
+#     F [kip] = C + A 0.577 sigma_eval [ksi] Area [in^2] + B elongation [%] + 2 SD
+#
+# with the band chosen by the pipe's minimum yield strength and sigma_eval the tensile
+# strength, else yield / 0.85, else the grade's maximum yield. Only the 135-200 ksi band's
+# constants were found; the others are refused, not guessed. R^2 0.30: the fit explains a
+# third of the scatter, so the 2 SD term (153 kip) is most of the margin, and the report
+# must show it. The elongation is read as percent (the source does not state it; as a
+# fraction the B term would be below 1 kip, which a regression would not keep).
+
+
+@dataclass(frozen=True)
+class WestBand:
+    yield_min_ksi: float  # the band by minimum yield strength, lower bound inclusive
+    yield_max_ksi: float  # upper bound exclusive
+    c_kip: float
+    a: float
+    b_kip_per_pct: float
+    sd_kip: float
+    r_squared: float
+
+
+WEST_2004_BANDS: tuple[WestBand, ...] = (WestBand(135.0, 200.0, -35.11, 0.630, 4.489, 76.69, 0.30),)
+WEST_2004_SOURCE = (
+    "West Engineering Services, Shear Ram Capabilities Study (MMS, 2004), regression as an "
+    "open-source shear calculator publishes it (secondary; the study's table not seen)"
+)
+
+
+@dataclass(frozen=True)
+class WestEstimate:
+    """The West 2004 regression's shear force and its parts [N]."""
+
+    force: float  # mean fit + 2 SD
+    mean_fit: float  # C + A 0.577 sigma_eval Area + B elongation
+    two_sd: float
+    r_squared: float
+    sigma_eval: float  # [Pa]
+    sigma_basis: str  # "tensile strength" | "yield / 0.85"
+    band: WestBand
+
+
+def west_2004_shear_force(
+    area: float,
+    yield_strength: float,
+    elongation_pct: float,
+    tensile_strength: float | None = None,
+) -> WestEstimate:
+    """The West 2004 regression (see above), SI in (area [m^2], strengths [Pa]) and out.
+
+    ``sigma_eval``: the tensile strength when given, else minimum yield / 0.85 (the
+    source's third choice, the grade's maximum yield, is never reached: the band needs
+    the minimum yield). Raises ValueError outside the bands whose constants are known.
+    """
+    if not (area > 0.0 and yield_strength > 0.0 and elongation_pct >= 0.0):
+        raise ValueError("West 2004 needs a positive area and yield, elongation >= 0")
+    ys_ksi = yield_strength / PSI / 1e3
+    band = next((b for b in WEST_2004_BANDS if b.yield_min_ksi <= ys_ksi < b.yield_max_ksi), None)
+    if band is None:
+        known = ", ".join(f"{b.yield_min_ksi:g}-{b.yield_max_ksi:g} ksi" for b in WEST_2004_BANDS)
+        raise ValueError(
+            f"West 2004: no constants for minimum yield {ys_ksi:.4g} ksi (known band: {known}); "
+            "the other bands were not found in a public source and are not guessed"
+        )
+    if tensile_strength:
+        sigma, basis = tensile_strength, "tensile strength"
+    else:
+        sigma, basis = yield_strength / 0.85, "yield / 0.85"
+    kip = 1e3 * LBF
+    mean = (
+        band.c_kip
+        + band.a * 0.577 * (sigma / PSI / 1e3) * (area / INCH**2)
+        + band.b_kip_per_pct * elongation_pct
+    ) * kip
+    two_sd = 2.0 * band.sd_kip * kip
+    return WestEstimate(mean + two_sd, mean, two_sd, band.r_squared, sigma, basis, band)
