@@ -129,6 +129,9 @@ class Supply:
     # the output left with the largest pump system lost (constant-delivery pumps)
     pump_flow_all: float | None = si("m^3/s", None)
     pump_flow_one_lost: float | None = si("m^3/s", None)
+    # subsea bottles: the deck temperature they are precharged at (the sizing's note of
+    # the precharge to set on deck)
+    deck_temperature: float | None = si("K", None)
 
     def missing_bank_inputs(self) -> list[str]:
         """Names of the bank inputs not given (empty: the bank is fully described)."""

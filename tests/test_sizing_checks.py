@@ -135,3 +135,74 @@ def test_pump_recharge_time_15_and_30_min():
     assert "not confirmed" in all_pumps.source
     none = pump_recharge(_bank())
     assert all(c.passed is None and "Supply.pump_flow" in c.message for c in none)
+
+
+# ------------------------------------------------------------------ subsea, at depth
+
+
+def test_subsea_floors_add_the_sea_head():
+    # 1500 m of 1025 kg/m^3 sea: 1025 x 9.80665 x 1500 = 15.08 MPa = 2186.8 psi. A 15K ram
+    # of closing ratio 10.8 needs 15000 / 10.8 = 1388.9 psi above the sea it works in:
+    # 3575.7 psi at depth; an annular's 1,500 psi to close, 3686.8 psi.
+    sea = 1025.0 * 9.80665 * 1500.0
+    assert sea / PSI == pytest.approx(2186.8, abs=0.1)
+    ram = fn("shear ram", 30.0, closing_ratio=10.8)
+    annular = fn("annular", 40.0, kind="annular", pressure_to_close=1500 * PSI)
+    floors, basis = minimum_pressures((ram, annular), 15000 * PSI, {}, ambient=sea)
+    b_floor = max(15000 / 10.8, 1500.0) * PSI + sea
+    assert floors["16d3_b"] == pytest.approx(b_floor, rel=1e-12)
+    assert floors["rp53"] / PSI == pytest.approx(1500.0 + sea / PSI, rel=1e-12)
+    assert "sea head 2187 psi" in basis
+    # the workbook's minimum operating pressure is entered at depth: taken as it is
+    floors, _ = minimum_pressures((ram,), 15000 * PSI, {"MOP": 4000 * PSI}, ambient=sea)
+    assert floors["16d3_c"] / PSI == pytest.approx(4000.0)
+
+
+def test_deck_precharge_for_a_subsea_bank():
+    # 3690 psig at depth and 4 degC; set on deck at 20 degC. Gay-Lussac on absolute
+    # pressure: (3690 + 14.7) 293.15 / 277.15 - 14.7 = 3904 psig; real nitrogen at the same
+    # density (evaluated here) reads a little more at the warmer deck.
+    b = _bank(3690.0, charge_pressure=6100 * PSI, temperatures=(277.15, 277.15, 283.15))
+    ideal = (3690 + ATM) * 293.15 / 277.15 - ATM
+    rho = nitrogen_property("Dmass", "P", (3690 + ATM) * PSI, "T", 277.15)
+    real = nitrogen_property("P", "Dmass", rho, "T", 293.15) / PSI - ATM
+    assert ideal == pytest.approx(3904, abs=1)
+    assert real > ideal
+    sizing = size_stack(
+        EXAMPLE_6_FUNCTIONS, b, 15000 * PSI, {"MOP": 3890 * PSI}, 2186.8 * PSI, 293.15
+    )
+    note = next(n for n in sizing.notes if n.startswith("Precharge to set on deck"))
+    assert f"{real:.0f} psig" in note
+    assert any("sea head at the stack, 2187 psi" in n for n in sizing.notes)
+    without = size_stack(EXAMPLE_6_FUNCTIONS, b, 15000 * PSI, {"MOP": 3890 * PSI}, 2186.8 * PSI)
+    assert any("Supply.deck_temperature not given" in n for n in without.notes)
+
+
+def test_a_subsea_build_sizes_with_the_simulations_sea_head():
+    """stack_sizing takes the sea at the stack from the simulation's ambient_pressures
+    (one definition of the hydrostatics), and the workbook's deck temperature."""
+    from bopreport.compliance.sizing import stack_sizing
+    from bopreport.parameters import StackFunction
+    from bopreport.simulation.requirement import ambient_pressures
+    from bopreport.workbook.validate import load_parameters
+    from tests.conftest import ROOT
+
+    p = load_parameters(ROOT / "input_sheets" / "subsea_18_3_4_15k.xlsx").parameters
+    ram = StackFunction("shear ram", "ram", 2, 30 * US_GAL, 28 * US_GAL, 10.8)
+    p = dataclasses.replace(
+        p,
+        functions=(ram,),
+        # a low minimum operating pressure, so that the ram's own floor at depth governs
+        supply=dataclasses.replace(
+            p.supply, deck_temperature=293.15, minimum_operating_pressure=1000 * PSI
+        ),
+    )
+    sea = ambient_pressures(p)[1]
+    expected = p.project.water_depth * p.fluid.seawater_density * 9.80665
+    assert sea == pytest.approx(expected, rel=1e-12)
+    sizing = stack_sizing(p, {}, None)
+    b = next(r for r in sizing.rows if r.method == "16d3_b")
+    own = p.project.rated_working_pressure / 10.8 + sea  # 1389 + 2187 psi
+    assert own > 1000 * PSI + sea / 2
+    assert b.minimum_pressure == pytest.approx(own, rel=1e-12)
+    assert any(n.startswith("Precharge to set on deck at 20 degC") for n in sizing.notes)

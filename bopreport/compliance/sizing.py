@@ -51,6 +51,7 @@ from bopreport.outcome import (
     SizingRow,
 )
 from bopreport.parameters import Parameters, StackFunction
+from bopreport.simulation.requirement import ambient_pressures
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, OPENING
 
@@ -331,7 +332,10 @@ def _annex_c_rows(
 
 
 def minimum_pressures(
-    functions: tuple[SizingFunction, ...], rwp: float, candidates: dict[str, float | None]
+    functions: tuple[SizingFunction, ...],
+    rwp: float,
+    candidates: dict[str, float | None],
+    ambient: float = 0.0,
 ) -> tuple[dict[str, float | None], str]:
     """The minimum pressure each method discharges to, and which candidate governs 16d3_c.
 
@@ -340,21 +344,27 @@ def minimum_pressures(
     pressure to close (Method C: of the well-control functions); the Annex C Method B
     floor adds every function's RWP / CR, Method C's every well-control function's
     MOPFLPS + RWP / CR, RWP the function's own rated pressure when given.
+
+    ``ambient``: the sea's pressure at a subsea stack [Pa gauge]. A subsea bank's
+    pressures are entered at depth (gauge from one atmosphere, like every pressure), so
+    each function's own requirement, which is above the ambient it works in, is raised
+    by it; the named ``candidates`` are taken as entered (at depth).
     """
+    sea = f" + sea head {ambient / PSI:.0f} psi" if ambient else ""
     base = {k: v for k, v in candidates.items() if v is not None}
     b = dict(base)
     c = dict(base)
     for f in functions:
         if f.pressure_to_close is not None:
-            base[f"{f.name}: pressure to close"] = f.pressure_to_close
-            b[f"{f.name}: pressure to close"] = f.pressure_to_close
+            name = f"{f.name}: pressure to close{sea}"
+            base[name] = b[name] = f.pressure_to_close + ambient
             if f.well_control:
-                c[f"{f.name}: pressure to close"] = f.pressure_to_close
+                c[name] = f.pressure_to_close + ambient
     for f in functions:
         own = "own RWP" if f.rated_pressure is not None else "RWP"
         mop_b = function_mop(f, rwp, with_seal=False)
         if mop_b is not None:
-            b[f"{f.name}: {own} / CR"] = mop_b
+            b[f"{f.name}: {own} / CR{sea}"] = mop_b + ambient
         mop_c = function_mop(f, rwp, with_seal=True) if f.well_control else None
         if mop_c is not None:
             what = (
@@ -362,7 +372,7 @@ def minimum_pressures(
                 if f.mopflps is not None
                 else f"{own} / CR (no MOPFLPS given)"
             )
-            c[f"{f.name}: {what}"] = mop_c
+            c[f"{f.name}: {what}{sea}"] = mop_c + ambient
     floors: dict[str, float | None] = {
         "rp53": max(base.values(), default=None),
         "16d3_b": max(b.values(), default=None),
@@ -377,9 +387,16 @@ def size_stack(
     bottles: Bottles,
     rwp: float,
     candidates: dict[str, float | None],
+    ambient: float = 0.0,
+    deck_temperature: float | None = None,
 ) -> AccumulatorSizing:
-    """Every method side by side; the governing one needs the most bottles."""
-    floors, basis = minimum_pressures(functions, rwp, candidates)
+    """Every method side by side; the governing one needs the most bottles.
+
+    ``ambient``: the sea at a subsea stack [Pa] (see :func:`minimum_pressures`);
+    ``deck_temperature`` [K]: where the subsea bottles are precharged, for the note of
+    the precharge to set on deck.
+    """
+    floors, basis = minimum_pressures(functions, rwp, candidates, ambient)
     rows = _all_rows(functions, bottles, floors)
     counted = [r for r in rows if r.bottles_needed is not None]
     top = max(counted, key=lambda r: r.bottles_needed or 0, default=None)
@@ -390,7 +407,7 @@ def size_stack(
         else f"{top.label}"
         + (f" at the {top.temperature_label} temperature" if top.temperature_label else "")
     )
-    notes = _precharge_notes(bottles)
+    notes = _precharge_notes(bottles) + _deck_notes(bottles, ambient, deck_temperature)
     return AccumulatorSizing(
         functions,
         tuple(rows),
@@ -630,6 +647,41 @@ def _precharge_notes(b: Bottles) -> list[str]:
     ]
 
 
+def deck_precharge(b: Bottles, deck_temperature: float) -> float:
+    """The precharge [Pa gauge] to set on deck so that the sealed bottle reads the entered
+    (at-depth) precharge at the normal (seabed) temperature: real nitrogen at constant
+    density. The sea head is already in the at-depth value; the deck gauge reads against
+    the same one atmosphere."""
+    return precharge_at_temperature(
+        b.precharge_pressure,  # type: ignore[arg-type]
+        b.temperatures[1],  # type: ignore[arg-type]
+        deck_temperature,
+        real_gas=True,
+        atmospheric_pressure=b.atmospheric_pressure,
+    )
+
+
+def _deck_notes(b: Bottles, ambient: float, deck_temperature: float | None) -> list[str]:
+    """A subsea bank: the floors' sea head, and the precharge to set on deck."""
+    if not ambient:
+        return []
+    out = [
+        f"Subsea bank: pressures at depth; every function's own floor includes the sea "
+        f"head at the stack, {ambient / PSI:.0f} psi (the simulation's hydrostatics)."
+    ]
+    if deck_temperature is None or b.missing():
+        out.append("Precharge to set on deck: not computed (Supply.deck_temperature not given).")
+        return out
+    deck = deck_precharge(b, deck_temperature)
+    out.append(
+        f"Precharge to set on deck at {deck_temperature - 273.15:.0f} degC: "
+        f"{deck / PSI:.0f} psig, which reads the entered "
+        f"{b.precharge_pressure / PSI:.0f} psig at {b.temperatures[1] - 273.15:.0f} degC "  # type: ignore[operator]
+        "(real N2, sealed bottle; the sea head is in the at-depth value)."
+    )
+    return out
+
+
 # --------------------------------------------------------------------------- a build
 
 
@@ -711,6 +763,12 @@ def stack_sizing(
         candidates[f"shear requirement ({selected[0].label})"] = selected[
             0
         ].regulator_pressure_needed
+    _, ambient = ambient_pressures(params)  # the sea at a subsea stack, else 0
     return size_stack(
-        _functions(params, results), bottles, params.project.rated_working_pressure, candidates
+        _functions(params, results),
+        bottles,
+        params.project.rated_working_pressure,
+        candidates,
+        ambient,
+        sup.deck_temperature,
     )

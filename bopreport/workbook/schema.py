@@ -551,6 +551,17 @@ SUPPLY = ParameterSheet(
             open_low=True,
             source="pump data sheet",
         ),
+        Key(
+            "deck_temperature",
+            "float",
+            "Subsea bottles: temperature on deck where they are precharged; the sizing "
+            "gives the deck precharge that reads accumulator_precharge_pressure (entered at "
+            "depth) at precharge_temperature (the seabed's).",
+            "temperature",
+            "degC",
+            default=None,
+            valid=(223.15, 373.15),
+        ),
     ),
 )
 
