@@ -433,8 +433,13 @@ def _all_rows(
 # --------------------------------------------------------------------------- precharge
 
 # The floor each method discharges to (the key of minimum_pressures' floors).
-_FLOOR_OF = {"rp53": "rp53", "16d2_a": "rp53", "16d2_b": "rp53", "16d3_b": "16d3_b"}
-_FLOOR_OF["16d3_c"] = "16d3_c"
+_FLOOR_OF = {
+    "rp53": "rp53",
+    "16d2_a": "rp53",
+    "16d2_b": "rp53",
+    "16d3_b": "16d3_b",
+    "16d3_c": "16d3_c",
+}
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
@@ -478,6 +483,7 @@ def precharge_optima(
     Precharge gauge at the normal temperature, searched between 1 % of the charge and
     the method's minimum pressure (a precharge above it leaves fluid in the bottles that
     the functions cannot use): the cap. ``capped`` says the optimum sits at the cap.
+    The combined optimum is capped at the lowest of the methods' caps.
     """
     if b.missing() or b.charge_pressure is None:
         return ()
