@@ -22,6 +22,7 @@ from bopreport.compliance.sizing import (
 from bopreport.constants import INCH, LB_PER_FT, LBF, P_ATM, PSI, US_GAL
 from bopreport.hydraulics.gas import Bank, nitrogen_property
 from bopreport.hydraulics.shear import (
+    C3_TABLE,
     cameron_c3,
     cameron_eb702d_pressure,
     cameron_eb702d_psi,
@@ -193,16 +194,17 @@ ISR_CASES = pytest.mark.parametrize(
 
 @ISR_CASES
 def test_cameron_u_isr_shear_pressures(weight, yield_ksi, expected):
-    entry = cameron_c3("ISR", "S-135")
-    assert entry.c3 == 0.18 and entry.bulletin == "EB 702 D"
-    p = cameron_eb702d_psi(weight, yield_ksi * 1e3, 6800.0, 224.5, 17.9, entry.c3)
+    c3 = 0.18  # the package's C3 (the table refuses ISR S-135: 0.18 vs 0.19, see below)
+    entry = next(e for e in C3_TABLE if e.source.startswith("public shear verification"))
+    assert (entry.ram_type, entry.grade, entry.c3) == ("ISR", "S-135", c3)
+    p = cameron_eb702d_psi(weight, yield_ksi * 1e3, 6800.0, 224.5, 17.9, c3)
     assert p == pytest.approx(expected, abs=0.5)
     # The same in SI, and the thesis form with C1 = A_close, C2 = A_close / CR.
     si = cameron_eb702d_pressure(
-        weight * LB_PER_FT, yield_ksi * 1e3 * PSI, 6800 * PSI, 224.5 * INCH**2, 17.9, entry.c3
+        weight * LB_PER_FT, yield_ksi * 1e3 * PSI, 6800 * PSI, 224.5 * INCH**2, 17.9, c3
     )
     assert si / PSI == pytest.approx(p, rel=1e-12)
-    thesis = oem_nominal_weight_psi(weight, yield_ksi * 1e3, 6800.0, 224.5, 224.5 / 17.9, entry.c3)
+    thesis = oem_nominal_weight_psi(weight, yield_ksi * 1e3, 6800.0, 224.5, 224.5 / 17.9, c3)
     assert thesis == pytest.approx(p, rel=1e-12)
 
 
@@ -222,6 +224,8 @@ def _isr_case(weight: float, yield_ksi: float):
         yield_strength=yield_ksi * 1e3 * PSI,
         shear_method="cameron_eb702d",
         oem_ram_type="ISR",
+        oem_c3=0.18,  # entered from the package, with its bulletin
+        shear_bulletin_revision="EB 702 D",
     )
     return dataclasses.replace(base, drill_pipe=pipe, well=Well(well_pressure=6800 * PSI))
 
@@ -238,7 +242,7 @@ def test_cameron_u_isr_through_the_shear_check(weight, yield_ksi, expected):
     assert row.selected
     assert row.regulator_pressure_needed / PSI == pytest.approx(expected, abs=0.5)
     assert "C3 = 0.18 (ISR S-135; EB 702 D" in row.constants
-    assert "revision not stated by the source" in row.constants
+    assert "entered (DrillPipe.oem_c3)" in row.constants
 
 
 def test_distortion_energy_beside_cameron_for_the_5_in_pipe():
@@ -251,26 +255,77 @@ def test_distortion_energy_beside_cameron_for_the_5_in_pipe():
     assert de < 0.18 * 19.5 * 135e3
 
 
+# Source for the C3 rows: the public lookup of an open-source shear tool (secondary,
+# docs/standards.md), grades E-75, L-80, X-95, G-105, P-110, Q-125, S-135.
+SBR_LOOKUP = (0.33, 0.31, 0.30, 0.24, 0.24, 0.24, 0.23)
+TYPE_B_LOOKUP = (0.28, 0.26, 0.25, 0.22, 0.22, 0.22, 0.19)
+GRADES = ("E-75", "L-80", "X-95", "G-105", "P-110", "Q-125", "S-135")
+
+
+@pytest.mark.parametrize(
+    ("grade", "sbr", "type_b"), list(zip(GRADES, SBR_LOOKUP, TYPE_B_LOOKUP, strict=True))
+)
+def test_c3_by_ram_group_and_grade(grade, sbr, type_b):
+    assert cameron_c3("SBR", grade).c3 == sbr
+    for ram in ("DS", "DSI", "DVS", "Super Shear"):
+        assert cameron_c3(ram, grade).c3 == type_b
+    if grade != "S-135":
+        assert cameron_c3("ISR", grade).c3 == type_b
+
+
+def test_sbr_s135_is_0_23_with_its_source():
+    e = cameron_c3("SBR", "S-135")
+    assert e.c3 == 0.23 and e.bulletin == "EB 702 D" and "public C3 lookup" in e.source
+    # the shearing blind ram takes more force than the other group on every grade
+    assert all(s > b for s, b in zip(SBR_LOOKUP, TYPE_B_LOOKUP, strict=True))
+
+
 def test_c3_lookup_refuses_ambiguous_or_missing_entries():
-    # 0.18 vs 0.19 for S-135 in shearing-blind rams: which revision gives which is not
-    # known, so no revision named (or any revision) picks one
-    with pytest.raises(ValueError, match="differs between revisions"):
-        cameron_c3("SBR", "S-135")
+    # ISR S-135: 0.18 in the 2018 verification package, 0.19 in the lookup; which revision
+    # gives which is not known, so no revision named (or any revision) picks one
+    with pytest.raises(ValueError, match="differs between revisions") as err:
+        cameron_c3("ISR", "S-135")
+    assert "0.19" in str(err.value) and "0.18" in str(err.value)
+    assert "shear_bulletin_revision naming its revision" in str(err.value)
     with pytest.raises(ValueError, match="does not guess"):
-        cameron_c3("SBR", "S-135", "EB 702 D")
+        cameron_c3("ISR", "S-135", "EB 702 D")
     with pytest.raises(KeyError, match="enter it from the bulletin"):
-        cameron_c3("ISR", "G-105")
+        cameron_c3("ISR", "V-150")
     # spelling of the designation and grade is not significant
-    assert cameron_c3("isr", "S135").c3 == 0.18
+    assert cameron_c3("sbr", "S135").c3 == 0.23
+    assert cameron_c3("supershear", "g105").c3 == 0.22
 
 
 def test_cameron_method_without_a_table_row_is_refused_by_the_model():
-    pipe = dataclasses.replace(_isr_case(19.5, 135.0).drill_pipe, oem_ram_type="SBR")
+    pipe = dataclasses.replace(_isr_case(19.5, 135.0).drill_pipe, oem_c3=None)
     with pytest.raises(ValueError, match="differs between revisions"):
         peak_shear_force(pipe, 224.5 * INCH**2)
     # an entered C3 overrides the table and is what the force uses
     given = dataclasses.replace(pipe, oem_c3=0.19, shear_bulletin_revision="EB 702 D rev X")
     assert peak_shear_force(given, 1.0) / LBF == pytest.approx(0.19 * 19.5 * 135e3, rel=1e-12)
+
+
+def test_dimensional_weight_2_92_against_steel_density():
+    """w' = 2.92 (OD^2 - ID^2) lb/ft for pipe without a nominal weight. Steel at 7850
+    kg/m^3 (0.2836 lb/in^3) over pi/4 (OD^2 - ID^2) in^2 and 12 in of length weighs
+    2.67 (OD^2 - ID^2) lb/ft (plain end); 2.92 is that times about 1.09, the nominal-to-
+    plain-end ratio of drill pipe: for 5 in 19.5 lb/ft (wall 0.362 in, API 5DP) it gives
+    the nominal weight to 1 %."""
+    lb_per_in3 = 7850.0 * 0.45359237**-1 * 0.0254**3  # kg/m^3 -> lb/in^3
+    assert lb_per_in3 == pytest.approx(0.2836, abs=1e-4)
+    plain_end = lb_per_in3 * math.pi / 4.0 * 12.0  # lb/ft per in^2 of OD^2 - ID^2
+    assert plain_end == pytest.approx(2.67, abs=0.01)
+    od, id_ = 5.0, 5.0 - 2 * 0.362
+    assert 2.92 * (od**2 - id_**2) == pytest.approx(19.5, rel=0.01)
+    assert 19.5 / (plain_end * (od**2 - id_**2)) == pytest.approx(2.92 / plain_end, rel=0.01)
+    # the model takes it when no nominal weight is given, and says so in the row
+    base = _isr_case(19.5, 135.0)
+    pipe = dataclasses.replace(base.drill_pipe, nominal_weight=0.0)
+    w = 2.92 * (od**2 - 4.276**2)  # the case's ID
+    assert peak_shear_force(pipe, 1.0) / LBF == pytest.approx(0.18 * w * 135e3, rel=1e-9)
+    params = dataclasses.replace(base, drill_pipe=pipe)
+    row = next(r for r in shear_check(params).rows if r.method == "cameron_eb702d")
+    assert "w' = 2.92 (OD^2 - ID^2)" in row.constants
 
 
 # =========================================================================== missing inputs
@@ -310,3 +365,111 @@ def test_functions_sheet_rules(tmp_path):
     text = " | ".join(f"{i.cell} {i.message}" for i in issues)
     assert "close_volume is required for 'Blind rams'" in text
     assert "more than one row says simulated = yes" in text
+
+
+# =========================================================================== 16D 2nd ed. A, B
+# Source: the public port of the API 16D 2nd ed. sizing workbook (secondary; docs/
+# standards.md): usable fraction per unit of gas volume min(pressure-limited / 1.0,
+# volume-limited / 1.5) for Method A (ideal gas) and / 1.4 for Method B (real nitrogen),
+# isothermal. Pressure-limited: the gas law between charge and the minimum pressure,
+# p0 (1/p_min - 1/p_charge) for an ideal gas; volume-limited: 1 - V_charge / V_precharge,
+# 1 - p0/p_charge for an ideal gas, 1 - rho0/rho_charge for real nitrogen. The port's
+# defaults: 85 F, charge 3000 psig, precharge 1700 psig, MOP 1958 psig, 11 gal bottles,
+# 26.36 gal required -> 9 and 9 bottles; 16D 3rd ed. Example 6 (precharge 1624 psig,
+# 10 gal bottles) -> Method A 10 bottles. The expected counts below come from the
+# closed forms evaluated here, not from the tool.
+
+EXAMPLE_6_FUNCTIONS = (
+    fn("annular", 9.81, kind="annular"),
+    fn("shear ram", 12.2, closing_ratio=21.1, mopflps=1500 * PSI),
+    fn("pipe ram", 3.5, well_control=False),
+    fn("valve", 0.85, kind="valve", well_control=False),
+)  # 26.36 gal in all
+
+
+def _second_edition(precharge_psig: float, bottle_gal: float):
+    bank = Bottles(
+        3000 * PSI,
+        precharge_psig * PSI,
+        bottle_gal * US_GAL,
+        None,
+        tuple(fahrenheit(f) for f in (70.0, 85.0, 100.0)),  # type: ignore[arg-type]
+    )
+    sizing = size_stack(EXAMPLE_6_FUNCTIONS, bank, 5000 * PSI, {"MOP given": 1958 * PSI})
+    return {r.method: r for r in sizing.rows if r.method in ("16d2_a", "16d2_b", "rp53")}
+
+
+def _ideal_fractions(precharge_psig: float) -> tuple[float, float]:
+    atm = P_ATM / PSI
+    p0, p1, p2 = precharge_psig + atm, 3000.0 + atm, 1958.0 + atm
+    return p0 * (1.0 / p2 - 1.0 / p1), 1.0 - p0 / p1
+
+
+def _real_fractions(precharge_psig: float) -> tuple[float, float]:
+    t = fahrenheit(85.0)
+    rho = [
+        nitrogen_property("Dmass", "P", (p + P_ATM / PSI) * PSI, "T", t)
+        for p in (precharge_psig, 3000.0, 1958.0)
+    ]
+    return rho[0] * (1.0 / rho[2] - 1.0 / rho[1]), 1.0 - rho[0] / rho[1]
+
+
+def test_16d2_port_defaults_9_and_9_bottles():
+    rows = _second_edition(1700.0, 11.0)
+    assert sum(f.close_volume for f in EXAMPLE_6_FUNCTIONS) / US_GAL == pytest.approx(26.36)
+    pl, vl = _ideal_fractions(1700.0)  # 0.3004, 0.4312: volume / 1.5 = 0.2875 governs
+    a = min(pl, vl / 1.5)
+    assert a == vl / 1.5
+    assert math.ceil(26.36 / (11.0 * a)) == 9  # 8.34 bottles
+    assert rows["16d2_a"].bottles_needed == 9 and rows["16d2_a"].limited_by == "volume"
+    assert rows["16d2_a"].usable_per_bottle / US_GAL == pytest.approx(11.0 * a, rel=1e-9)
+    pl, vl = _real_fractions(1700.0)
+    b = min(pl, vl / 1.4)
+    assert math.ceil(26.36 / (11.0 * b)) == 9
+    assert rows["16d2_b"].bottles_needed == 9
+    assert rows["16d2_b"].usable_per_bottle / US_GAL == pytest.approx(11.0 * b, rel=1e-6)
+    # the slip this replaces, pressure-limited / 1.5, asked 12: the RP 53 rule's count
+    assert math.ceil(26.36 / (11.0 * pl_ideal_over(1700.0, 1.5))) == 12
+    assert rows["rp53"].bottles_needed == 12
+
+
+def pl_ideal_over(precharge_psig: float, factor: float) -> float:
+    return _ideal_fractions(precharge_psig)[0] / factor
+
+
+def test_16d2_method_a_on_example_6_is_10_bottles():
+    rows = _second_edition(1624.0, 10.0)
+    pl, vl = _ideal_fractions(1624.0)  # 0.2871, 0.4564 / 1.5 = 0.3043: pressure governs
+    assert pl < vl / 1.5
+    assert math.ceil(26.36 / (10.0 * pl)) == 10  # 9.18 bottles
+    assert rows["16d2_a"].bottles_needed == 10 and rows["16d2_a"].limited_by == "pressure"
+    assert rows["16d2_a"].design_factor == "1.0 pressure / 1.5 volume"
+
+
+# =========================================================================== shear, West 2004
+# Source: the West Engineering Services Shear Ram Capabilities Study (MMS, 2004) regression
+# as an open-source shear calculator publishes it (secondary): F [kip] = C + A 0.577
+# sigma_eval Area + B elongation + 2 SD, band 135-200 ksi minimum yield: C -35.11,
+# A 0.630, B 4.489, SD 76.69, R^2 0.30. Worked here by hand for 5 in 19.5 lb/ft S-135
+# (wall 0.362 in, API 5DP), no tensile strength given (sigma_eval = 135 / 0.85 ksi),
+# elongation 15 %.
+
+
+def test_west_2004_by_hand_for_5_in_s135():
+    from bopreport.hydraulics.shear import west_2004_shear_force
+
+    area_in2 = math.pi / 4.0 * (5.0**2 - (5.0 - 2 * 0.362) ** 2)  # 5.275 in^2
+    sigma_ksi = 135.0 / 0.85  # 158.8 ksi
+    mean = -35.11 + 0.630 * 0.577 * sigma_ksi * area_in2 + 4.489 * 15.0  # 336.7 kip
+    total = mean + 2 * 76.69  # 490.1 kip
+    assert total == pytest.approx(490.1, abs=0.1)
+    est = west_2004_shear_force(area_in2 * INCH**2, 135e3 * PSI, 15.0)
+    assert est.force / (1e3 * LBF) == pytest.approx(total, rel=1e-9)
+    assert est.two_sd / (1e3 * LBF) == pytest.approx(153.38, rel=1e-9)
+    assert est.r_squared == 0.30 and est.sigma_basis == "yield / 0.85"
+    # a tensile strength given replaces yield / 0.85
+    uts = west_2004_shear_force(area_in2 * INCH**2, 135e3 * PSI, 15.0, 150e3 * PSI)
+    assert uts.sigma_basis == "tensile strength" and uts.force < est.force
+    # outside the one band with published constants it refuses (G-105: 105 ksi)
+    with pytest.raises(ValueError, match="not guessed"):
+        west_2004_shear_force(area_in2 * INCH**2, 105e3 * PSI, 15.0)

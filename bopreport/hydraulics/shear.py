@@ -208,13 +208,11 @@ def peak_shear_force(pipe, close_area: float, well_pressure: float = 0.0) -> flo
             )
         return p * close_area
     if method == "cameron_eb702d":
-        if not pipe.nominal_weight > 0.0:
-            raise ValueError("shear_method cameron_eb702d needs nominal_weight")
         try:
             entry = eb702d_c3(pipe)
         except KeyError as exc:
             raise ValueError(exc.args[0]) from None
-        return cameron_eb702d_force(pipe.nominal_weight, pipe.yield_strength, entry.c3)
+        return cameron_eb702d_force(eb702d_weight(pipe), pipe.yield_strength, entry.c3)
     if method == "given":
         if pipe.shear_force is None or not pipe.shear_force > 0.0:
             raise ValueError("shear_method given needs a positive shear_force")
@@ -271,9 +269,9 @@ class ShearProfile:
 # tests/test_standards_validation.py. As shear_method "cameron_eb702d" the simulation
 # takes the force C3 w sigma_y and applies p_w on the rod itself (the p_w / CR term).
 #
-# The West Engineering Services regression form (Shear Ram Capabilities Study for MMS,
-# 2004) is not offered: no public text with its form and constants was found, and no
-# constants are invented (docs/standards.md).
+# The West Engineering Services regression (Shear Ram Capabilities Study for MMS, 2004) is
+# offered as a secondary estimate, :func:`west_2004_shear_force`, in the one yield band
+# whose constants a public source gives (docs/standards.md); not as a shear_method.
 
 CAMERON_EB702D = Correlation(
     "Cameron_EB702D",
@@ -281,9 +279,11 @@ CAMERON_EB702D = Correlation(
     "P = C3 w sigma_y / A_close + p_w / CR",
     "Cameron Engineering Bulletin EB 702 D (nominal-weight method), as applied in a public "
     "shear verification package for a Cameron U 13-5/8 in ISR (secondary)",
-    note="C3 depends on ram type, pipe grade and the bulletin revision (two revisions give "
-    "0.18 and 0.19 for S-135 in shearing-blind rams); sigma_y is the grade's minimum yield "
-    "or, where the package says so, the actual yield (135 or 165 ksi for S-135).",
+    note="C3 depends on the ram group (shearing blind rams; ISR, DS, DSI, DVS, Super Shear), "
+    "the pipe grade and the bulletin revision (ISR S-135 reads 0.18 in a 2018 verification "
+    "package and 0.19 in a public lookup); sigma_y is the grade's minimum yield or, where "
+    "the package says so, the actual yield (135 or 165 ksi for S-135). Without a nominal "
+    "weight, w' = 2.92 (OD^2 - ID^2) lb/ft (OD, ID in inches).",
 )
 
 
@@ -304,14 +304,40 @@ class C3Entry:
         return f"{self.bulletin}, revision {self.revision or 'not stated by the source'}"
 
 
-_PACKAGE = "public shear verification package, Cameron U 13-5/8 in ISR (secondary)"
-_UNKNOWN_REVISION = "not identified (issue 13 facts, secondary)"
+_PACKAGE = "public shear verification package (2018), Cameron U 13-5/8 in ISR (secondary)"
+_LOOKUP = (
+    "public C3 lookup of an open-source shear tool (OTC Solutions shear tools, as the audit "
+    "of the standards data read it; secondary, not checked against the bulletin)"
+)
+_UNKNOWN_REVISION = "not identified (secondary sources disagree)"
+# EB 702 D groups the rams in two: shearing blind rams (SBR) and the others (ISR, DS, DSI,
+# DVS, Super Shear), each with one C3 per grade E-75, L-80, X-95, G-105, P-110, Q-125,
+# S-135 as the public lookup gives them.
+_GRADES = ("E-75", "L-80", "X-95", "G-105", "P-110", "Q-125", "S-135")
+_SBR_C3 = (0.33, 0.31, 0.30, 0.24, 0.24, 0.24, 0.23)
+_TYPE_B_C3 = (0.28, 0.26, 0.25, 0.22, 0.22, 0.22, 0.19)
+TYPE_B_RAMS = ("ISR", "DS", "DSI", "DVS", "Super Shear")
 C3_TABLE: tuple[C3Entry, ...] = (
-    C3Entry("ISR", "S-135", 0.18, "EB 702 D", "", _PACKAGE),
-    # Two revisions give different values; which revision gives which was not identified,
-    # so neither row can be picked: the lookup refuses and asks for the bulletin's value.
-    C3Entry("SBR", "S-135", 0.18, "EB 702 D", _UNKNOWN_REVISION, "issue 13 facts (secondary)"),
-    C3Entry("SBR", "S-135", 0.19, "EB 702 D", _UNKNOWN_REVISION, "issue 13 facts (secondary)"),
+    tuple(
+        C3Entry("SBR", g, c3, "EB 702 D", "", _LOOKUP)
+        for g, c3 in zip(_GRADES, _SBR_C3, strict=True)
+    )
+    + tuple(
+        C3Entry(
+            ram,
+            g,
+            c3,
+            "EB 702 D",
+            _UNKNOWN_REVISION if (ram, g) == ("ISR", "S-135") else "",
+            _LOOKUP,
+        )
+        for ram in TYPE_B_RAMS
+        for g, c3 in zip(_GRADES, _TYPE_B_C3, strict=True)
+    )
+    # ISR S-135 reads 0.18 in the 2018 verification package and 0.19 in the lookup; which
+    # revision of the bulletin gives which was not identified, so neither row can be
+    # picked: the lookup refuses and asks for the value of the user's bulletin revision.
+    + (C3Entry("ISR", "S-135", 0.18, "EB 702 D", _UNKNOWN_REVISION, _PACKAGE),)
 )
 
 
@@ -345,12 +371,13 @@ def cameron_c3(ram_type: str, grade: str, revision: str | None = None) -> C3Entr
         picked = [e for e in rows if revision and _revision_matches(e, revision)]
         if len({e.c3 for e in picked}) == 1:
             return picked[0]
-        values = " vs ".join(f"{e.c3:g}" for e in rows)
+        values = " vs ".join(f"{e.c3:g} ({e.source.split(' (')[0]})" for e in rows)
         bulletins = ", ".join(sorted({e.bulletin for e in rows}))
         raise ValueError(
             f"C3 for {ram_type} {grade} differs between revisions of {bulletins} ({values}) "
             "and which revision gives which is not known, so bopreport does not guess: "
-            "enter oem_c3 from your copy of the bulletin, with shear_bulletin_revision"
+            "enter oem_c3 from your copy of the bulletin, with shear_bulletin_revision "
+            "naming its revision"
         )
     return rows[0]
 
@@ -371,6 +398,29 @@ def eb702d_c3(pipe) -> C3Entry:
             "entered (DrillPipe.oem_c3)",
         )
     return cameron_c3(pipe.oem_ram_type, pipe.grade, pipe.shear_bulletin_revision or None)
+
+
+# The bulletin's dimensional form of the weight for pipe without a nominal weight (casing,
+# tubing): w' = 2.92 (OD^2 - ID^2) lb/ft, OD and ID in inches (thesis eq. 53-54). Plain-end
+# steel (0.2836 lb/in^3) weighs 2.67 (OD^2 - ID^2) lb/ft (API 5C3's 10.68 (D - t) t); the
+# 2.92 is about 9 % more, the ratio of a drill pipe's nominal to its plain-end weight
+# (5 in 19.5 lb/ft: 19.5 / 17.95), so it errs on the side of a larger force.
+DIMENSIONAL_WEIGHT_FACTOR = 2.92  # [lb/ft per in^2]
+
+
+def dimensional_weight(od: float, id_: float) -> float:
+    """w' = 2.92 (OD^2 - ID^2) lb/ft, SI in (OD, ID [m]) and out [kg/m]."""
+    if not od > id_ >= 0.0:
+        raise ValueError("the dimensional weight needs OD > ID >= 0")
+    return DIMENSIONAL_WEIGHT_FACTOR * ((od / INCH) ** 2 - (id_ / INCH) ** 2) * LB_PER_FT
+
+
+def eb702d_weight(pipe) -> float:
+    """The weight per length [kg/m] shear_method cameron_eb702d multiplies C3 by: the
+    nominal weight, else the dimensional w' = 2.92 (OD^2 - ID^2) lb/ft."""
+    if pipe.nominal_weight and pipe.nominal_weight > 0.0:
+        return pipe.nominal_weight
+    return dimensional_weight(pipe.outer_diameter, pipe.inner_diameter)
 
 
 def cameron_eb702d_force(weight: float, yield_strength: float, c3: float) -> float:
@@ -410,3 +460,85 @@ def cameron_eb702d_pressure(
         closing_ratio,
         c3,
     )
+
+
+# --------------------------------------------------------------------------- West 2004
+# The regression of the West Engineering Services Shear Ram Capabilities Study (for the
+# MMS, 2004) as an open-source shear calculator publishes it (secondary; the study's own
+# table was not seen):
+#
+#     F [kip] = C + A 0.577 sigma_eval [ksi] Area [in^2] + B elongation [%] + 2 SD
+#
+# with the band chosen by the pipe's minimum yield strength and sigma_eval the tensile
+# strength, else yield / 0.85, else the grade's maximum yield. Only the 135-200 ksi band's
+# constants were found; the others are refused, not guessed. R^2 0.30: the fit explains a
+# third of the scatter, so the 2 SD term (153 kip) is most of the margin, and the report
+# must show it. The elongation is read as percent (the source does not state it; as a
+# fraction the B term would be below 1 kip, which a regression would not keep).
+
+
+@dataclass(frozen=True)
+class WestBand:
+    yield_min_ksi: float  # the band by minimum yield strength, lower bound inclusive
+    yield_max_ksi: float  # upper bound exclusive
+    c_kip: float
+    a: float
+    b_kip_per_pct: float
+    sd_kip: float
+    r_squared: float
+
+
+WEST_2004_BANDS: tuple[WestBand, ...] = (WestBand(135.0, 200.0, -35.11, 0.630, 4.489, 76.69, 0.30),)
+WEST_2004_SOURCE = (
+    "West Engineering Services, Shear Ram Capabilities Study (MMS, 2004), regression as an "
+    "open-source shear calculator publishes it (secondary; the study's table not seen)"
+)
+
+
+@dataclass(frozen=True)
+class WestEstimate:
+    """The West 2004 regression's shear force and its parts [N]."""
+
+    force: float  # mean fit + 2 SD
+    mean_fit: float  # C + A 0.577 sigma_eval Area + B elongation
+    two_sd: float
+    r_squared: float
+    sigma_eval: float  # [Pa]
+    sigma_basis: str  # "tensile strength" | "yield / 0.85"
+    band: WestBand
+
+
+def west_2004_shear_force(
+    area: float,
+    yield_strength: float,
+    elongation_pct: float,
+    tensile_strength: float | None = None,
+) -> WestEstimate:
+    """The West 2004 regression (see above), SI in (area [m^2], strengths [Pa]) and out.
+
+    ``sigma_eval``: the tensile strength when given, else minimum yield / 0.85 (the
+    source's third choice, the grade's maximum yield, is never reached: the band needs
+    the minimum yield). Raises ValueError outside the bands whose constants are known.
+    """
+    if not (area > 0.0 and yield_strength > 0.0 and elongation_pct >= 0.0):
+        raise ValueError("West 2004 needs a positive area and yield, elongation >= 0")
+    ys_ksi = yield_strength / PSI / 1e3
+    band = next((b for b in WEST_2004_BANDS if b.yield_min_ksi <= ys_ksi < b.yield_max_ksi), None)
+    if band is None:
+        known = ", ".join(f"{b.yield_min_ksi:g}-{b.yield_max_ksi:g} ksi" for b in WEST_2004_BANDS)
+        raise ValueError(
+            f"West 2004: no constants for minimum yield {ys_ksi:.4g} ksi (known band: {known}); "
+            "the other bands were not found in a public source and are not guessed"
+        )
+    if tensile_strength:
+        sigma, basis = tensile_strength, "tensile strength"
+    else:
+        sigma, basis = yield_strength / 0.85, "yield / 0.85"
+    kip = 1e3 * LBF
+    mean = (
+        band.c_kip
+        + band.a * 0.577 * (sigma / PSI / 1e3) * (area / INCH**2)
+        + band.b_kip_per_pct * elongation_pct
+    ) * kip
+    two_sd = 2.0 * band.sd_kip * kip
+    return WestEstimate(mean + two_sd, mean, two_sd, band.r_squared, sigma, basis, band)

@@ -526,6 +526,42 @@ SUPPLY = ParameterSheet(
             source="OEM data sheet of the ram; the rule MOPFLPS + P_well / closing ratio is "
             "the practitioners' (secondary sources; docs/model.md section 3)",
         ),
+        # the pump recharge check of the stack sizing (API Std 53 5th ed. 6.3.5)
+        Key(
+            "pump_flow_all",
+            "float",
+            "Combined output of all accumulator pump systems (constant delivery), for the "
+            "recharge check: precharge to charge pressure in 15 min (Functions sheet).",
+            "volume_flow",
+            "gal/min",
+            default=None,
+            valid=POS,
+            open_low=True,
+            source="pump data sheet (electric and air pumps)",
+        ),
+        Key(
+            "pump_flow_one_lost",
+            "float",
+            "Pump output left with the largest pump system lost, for the recharge check: "
+            "precharge to charge pressure in 30 min.",
+            "volume_flow",
+            "gal/min",
+            default=None,
+            valid=POS,
+            open_low=True,
+            source="pump data sheet",
+        ),
+        Key(
+            "deck_temperature",
+            "float",
+            "Subsea bottles: temperature on deck where they are precharged; the sizing "
+            "gives the deck precharge that reads accumulator_precharge_pressure (entered at "
+            "depth) at precharge_temperature (the seabed's).",
+            "temperature",
+            "degC",
+            default=None,
+            valid=(223.15, 373.15),
+        ),
     ),
 )
 
@@ -866,13 +902,14 @@ DRILL_PIPE = ParameterSheet(
         Key(
             "nominal_weight",
             "float",
-            "Nominal weight per length.",
+            "Nominal weight per length (cameron_eb702d: blank uses the dimensional "
+            "w' = 2.92 (OD^2 - ID^2) lb/ft).",
             "linear_density",
             "ppf",
             default=None,
             valid=POS,
             open_low=True,
-            required_when=when(present=True, shear_method=("oem_nominal_weight", "cameron_eb702d")),
+            required_when=when(present=True, shear_method="oem_nominal_weight"),
         ),
         Key("grade", "str", "Steel grade (E-75, X-95, G-105, S-135 ...).", default=""),
         Key(
@@ -1542,6 +1579,28 @@ FUNCTIONS = TableSheet(
         ),
         Column("simulated", "bool", "This row is the simulated function.", default=False),
         Column("source", "str", "Where the row's data come from.", default=""),
+        Column(
+            "rated_pressure",
+            "float",
+            "The function's own rated working pressure (blank: the stack's RWP), for its "
+            "RWP / closing ratio (a 5K annular on a 10K stack).",
+            "pressure",
+            "psi",
+            default=None,
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+        ),
+        Column(
+            "pressure_to_close",
+            "float",
+            "Operating pressure the function needs to close (OEM data; an annular's "
+            "1,500 psi): the bank must still supply it.",
+            "pressure",
+            "psi",
+            default=None,
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+        ),
     ),
     required=False,
 )
