@@ -45,6 +45,12 @@ LimitPreventer = Literal[Preventer, "any"]
 # issue 13: which shipped limit rows a build checks (bopreport.compliance.limits.LIMIT_SETS)
 LimitSet = Literal["all", "us_ocs", "norsok", "api_latest"]
 FunctionKind = Literal["annular", "ram", "valve", "connector", "other"]
+# the stack (Banks, Regulators, Sequences sheets): docs/contract.md section 5
+BankKind = Literal["accumulator", "regulated"]
+BankLocation = Literal["surface", "subsea"]
+StepAction = Literal["close", "open"]
+StepStart = Literal["at", "after", "with"]
+StepUntil = Literal["sealed", "closed", "opened", "time"]
 
 
 def si(unit: str, default: Any = MISSING) -> Any:
@@ -368,6 +374,76 @@ class StackFunction:
     well_control: bool = True  # in the well-control sequence (16D 3rd ed. Annex C Method C)
     simulated: bool = False
     source: str = ""
+    # the stack: what feeds the function and the operator data its kind needs
+    # (docs/contract.md section 5); blank on a sizing-only row
+    supply: str = ""  # a Regulators or Banks row
+    piston_diameter: float | None = si("m", None)  # ram
+    rod_diameter: float | None = si("m", None)  # ram
+    stroke: float | None = si("m", None)  # ram
+    closing_pressure: float | None = si("Pa", None)  # annular (OEM chart), valve, connector
+    workbook: str = ""  # a one-function workbook, relative to this one
+
+
+@dataclass(frozen=True)
+class Bank:
+    """A row of the Banks sheet: an accumulator bank (nitrogen bottles) or a regulated
+    source that holds its charge pressure whatever the flow."""
+
+    name: str
+    charge: float = si("Pa")  # bank pressure at the start (a regulated source: its pressure)
+    kind: BankKind = "accumulator"
+    location: BankLocation = "surface"
+    bottle_count: int | None = None
+    bottle_volume: float | None = si("m^3", None)  # gas volume of one bottle at precharge
+    precharge: float | None = si("Pa", None)  # subsea: as set on deck, at the surface
+    minimum_operating_pressure: float | None = si("Pa", None)
+    gas_model: GasModel = "isothermal"  # blank on the sheet: the Supply sheet's
+    temperature: float = si("K", 293.15)  # gas where the bank sits (subsea: the seabed)
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class Regulator:
+    """A row of the Regulators sheet: a pressure-reducing valve on a bank."""
+
+    name: str
+    bank: str
+    set_point: float = si("Pa")
+    cv: float | None = si("-", None)  # US gpm/psi^0.5; None: holds the set point at any flow
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class SequenceStep:
+    """A row of the Sequences sheet: one function commanded to close or open."""
+
+    sequence: str
+    step: str
+    function: str
+    action: StepAction = "close"
+    start: StepStart = "after"  # at: delay after t = 0; after / with: the reference step
+    reference: str = ""  # the step it follows or joins ("" for start = at)
+    delay: float = si("s", 0.0)
+    until: StepUntil = "sealed"  # blank on the sheet: sealed for close, opened for open
+    duration: float | None = si("s", None)  # until = time: how long the step lasts
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class StackSpec:
+    """The stack a workbook describes: its banks, regulators, the Functions rows that
+    name a supply, and the sequences' steps in sheet order. ``files`` holds each
+    one-function workbook a Functions row points to, as (name entered, SHA-256)."""
+
+    banks: tuple[Bank, ...] = ()
+    regulators: tuple[Regulator, ...] = ()
+    functions: tuple[StackFunction, ...] = ()
+    sequences: tuple[SequenceStep, ...] = ()
+    files: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def sequence_names(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(s.sequence for s in self.sequences))
 
 
 @dataclass(frozen=True)
@@ -410,6 +486,7 @@ class Parameters:
     functions: tuple[StackFunction, ...] = ()  # issue 13: the Functions sheet
     study: UncertaintyStudy | None = None  # the Uncertainty and Study sheets (issue 15)
     acceptance: AcceptanceTest | None = None  # Measurements and Calibration sheets (issue 16)
+    stack: StackSpec | None = None  # Banks, Regulators, Sequences sheets (contract section 5)
 
 
 # ---------------------------------------------------------------- uncertainty (issue 15)

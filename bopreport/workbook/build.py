@@ -33,6 +33,10 @@ SOURCES: dict[type, tuple[str, dict[str, str]]] = {
     P.Limit: ("Limits", {}),
     P.StackFunction: ("Functions", {}),  # issue 13
     P.MeasuredRun: ("Measurements", {"trace": "trace_file"}),  # issue 16
+    # the stack (contract section 5)
+    P.Bank: ("Banks", {"name": "bank"}),
+    P.Regulator: ("Regulators", {"name": "regulator"}),
+    P.SequenceStep: ("Sequences", {}),
 }
 
 
@@ -106,6 +110,51 @@ def _limit(row: dict[str, Any]) -> P.Limit:
         kwargs["bore_max"] = math.inf
     kwargs["source"] = row["source"] or "workbook Limits sheet"
     return P.Limit(**kwargs)
+
+
+def _names(row: dict[str, Any], *keys: str) -> dict[str, Any]:
+    """The row with its name cells stripped of surrounding blanks (as the rules match them)."""
+    return {**row, **{k: str(row[k] or "").strip() for k in keys if k in row}}
+
+
+def stack_spec(
+    params: dict[str, ParameterValues],
+    tables: dict[str, TableValues],
+    files: tuple[tuple[str, str], ...] = (),
+) -> P.StackSpec | None:
+    """The stack of a validated workbook; None without a row on Banks, Regulators or
+    Sequences (a stack of one function: today's build)."""
+    if not any(tables[name].rows for name in ("Banks", "Regulators", "Sequences")):
+        return None
+    sv, fv = params["Supply"].values, params["Fluid"].values
+    banks = []
+    for row in tables["Banks"].rows:
+        kwargs = fields_from(P.Bank, _names(row, "bank"))
+        kwargs["gas_model"] = row["gas_model"] or sv["gas_model"]
+        kwargs["temperature"] = row["temperature"] or fv["temperature"]
+        banks.append(P.Bank(**kwargs))
+    regulators = tuple(
+        P.Regulator(**fields_from(P.Regulator, _names(row, "regulator", "bank")))
+        for row in tables["Regulators"].rows
+    )
+    functions = tuple(
+        P.StackFunction(**fields_from(P.StackFunction, _names(row, "function", "supply")))
+        for row in tables["Functions"].rows
+        if str(row["supply"] or "").strip()
+    )
+    steps, previous = [], {}  # previous: the last step of each sequence so far
+    for row in tables["Sequences"].rows:
+        kwargs = fields_from(
+            P.SequenceStep, _names(row, "sequence", "step", "function", "reference")
+        )
+        seq = kwargs["sequence"]
+        if kwargs["start"] != "at" and not kwargs["reference"]:
+            kwargs["reference"] = previous[seq]  # blank: the step on the row above
+        if kwargs["until"] is None:
+            kwargs["until"] = "sealed" if kwargs["action"] == "close" else "opened"
+        previous[seq] = kwargs["step"]
+        steps.append(P.SequenceStep(**kwargs))
+    return P.StackSpec(tuple(banks), regulators, functions, tuple(steps), files)
 
 
 def build(params: dict[str, ParameterValues], tables: dict[str, TableValues]) -> P.Parameters:

@@ -1542,12 +1542,258 @@ FUNCTIONS = TableSheet(
         ),
         Column("simulated", "bool", "This row is the simulated function.", default=False),
         Column("source", "str", "Where the row's data come from.", default=""),
+        # the stack (contract section 5): what feeds the function and its operator data
+        Column(
+            "supply",
+            "str",
+            "The Regulators or Banks row that feeds the function (blank: a sizing-only row; "
+            "with a Banks sheet every row needs one).",
+            default="",
+        ),
+        Column(
+            "piston_diameter",
+            "float",
+            "Ram: operator piston diameter (OEM data; not needed with a workbook).",
+            "length",
+            "in",
+            default=None,
+            valid=CYLINDER_SIZE,
+            open_low=True,
+            usual=(0.05, 0.8),
+        ),
+        Column(
+            "rod_diameter",
+            "float",
+            "Ram: operating (ram) rod diameter, open side (as on the Cylinder sheet).",
+            "length",
+            "in",
+            default=None,
+            valid=CYLINDER_SIZE,
+            open_low=True,
+            usual=(0.01, 0.3),
+        ),
+        Column(
+            "stroke",
+            "float",
+            "Ram: operator stroke, fully open to closed.",
+            "length",
+            "in",
+            default=None,
+            valid=CYLINDER_SIZE,
+            open_low=True,
+            usual=(0.02, 0.6),
+        ),
+        Column(
+            "closing_pressure",
+            "float",
+            "Annular: closing pressure from the OEM chart at the pipe size; valve or "
+            "connector: the pressure to operate it (data sheet).",
+            "pressure",
+            "psi",
+            default=None,
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+            usual=(300 * PSI, 5000 * PSI),
+        ),
+        Column(
+            "workbook",
+            "str",
+            "A one-function workbook (.xlsx, in this workbook's folder or below) that "
+            "describes the function in full; its operator data then need not be inline.",
+            default="",
+        ),
+    ),
+    required=False,
+)
+
+# ------------------------------------------------------- the stack (contract section 5)
+BANKS = TableSheet(
+    "Banks",
+    "Optional: the stack's banks, one per row: accumulator banks (nitrogen bottles, at the "
+    "surface or stack-mounted subsea) and regulated sources. Functions rows name a bank or "
+    "a regulator as their supply. The stack simulation is not built yet: the sheet is read "
+    "and validated only.",
+    (
+        Column("bank", "str", "Name of the bank (surface unit, subsea bottles, EDS bank ...)."),
+        Column(
+            "kind",
+            "choice",
+            "accumulator: nitrogen bottles; regulated: a source that holds its charge "
+            "pressure at any flow.",
+            default="accumulator",
+            choices=get_args(P.BankKind),
+        ),
+        Column(
+            "location",
+            "choice",
+            "Where the bank sits: at the surface or on the stack (subsea: at the sea head "
+            "and the seabed temperature).",
+            default="surface",
+            choices=get_args(P.BankLocation),
+        ),
+        Column(
+            "bottle_count",
+            "int",
+            "Number of bottles (accumulator).",
+            default=None,
+            valid=(1, 1000),
+        ),
+        Column(
+            "bottle_volume",
+            "float",
+            "Gas volume of one bottle at precharge (the data sheet's gas volume).",
+            "volume",
+            "gal",
+            default=None,
+            valid=POS,
+            open_low=True,
+            usual=(1 * US_GAL, 100 * US_GAL),
+        ),
+        Column(
+            "precharge",
+            "float",
+            "Nitrogen precharge pressure (accumulator); subsea: as set on deck, at the surface.",
+            "pressure",
+            "psi",
+            default=None,
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+        ),
+        Column(
+            "charge",
+            "float",
+            "Bank pressure at the start (charged); a regulated source: its pressure.",
+            "pressure",
+            "psi",
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+            usual=(1500 * PSI, 7500 * PSI),
+        ),
+        Column(
+            "minimum_operating_pressure",
+            "float",
+            "Lowest bank pressure at which the functions it feeds must still operate.",
+            "pressure",
+            "psi",
+            default=None,
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+        ),
+        Column(
+            "gas_model",
+            "choice",
+            "Nitrogen state (blank: the Supply sheet's gas_model).",
+            default=None,
+            choices=get_args(P.GasModel),
+        ),
+        Column(
+            "temperature",
+            "float",
+            "Gas temperature where the bank sits (blank: the Fluid sheet's temperature; "
+            "subsea: required, the seabed temperature).",
+            "temperature",
+            "degC",
+            default=None,
+            valid=(223.15, 423.15),
+        ),
+        Column("source", "str", "Where the row's data come from.", default=""),
+    ),
+    required=False,
+)
+
+REGULATORS = TableSheet(
+    "Regulators",
+    "Optional: pressure-reducing valves on the banks (manifold, annular regulators), one "
+    "per row. The stack simulation is not built yet: the sheet is read and validated only.",
+    (
+        Column("regulator", "str", "Name of the regulator (manifold, annular ...)."),
+        Column("bank", "str", "The Banks row it draws from."),
+        Column(
+            "set_point",
+            "float",
+            "Regulator set point.",
+            "pressure",
+            "psi",
+            valid=(0.0, MAX_PRESSURE),
+            open_low=True,
+            usual=(500 * PSI, 5000 * PSI),
+        ),
+        Column(
+            "cv",
+            "float",
+            "Flow coefficient Cv in US gpm/psi^0.5 (data sheet); blank: holds its set point "
+            "at any flow.",
+            default=None,
+            valid=POS,
+            open_low=True,
+        ),
+        Column("source", "str", "Where the row's data come from.", default=""),
+    ),
+    required=False,
+)
+
+SEQUENCES = TableSheet(
+    "Sequences",
+    "Optional: sequences (eds, autoshear, deadman, close_open_close or your own), one step "
+    "per row. A step starts at a time (at: delay after the sequence's start), after "
+    "another step ends, or with another step (plus delay); blank reference: the step on "
+    "the row above. The stack simulation is not built yet: the sheet is read and "
+    "validated only.",
+    (
+        Column("sequence", "str", "Name of the sequence."),
+        Column("step", "str", "Name or number of the step, unique in its sequence."),
+        Column("function", "str", "The Functions row the step commands."),
+        Column("action", "choice", "Close or open.", choices=get_args(P.StepAction)),
+        Column(
+            "start",
+            "choice",
+            "at: delay after the sequence's start; after: delay after the reference step "
+            "ends; with: delay after the reference step starts.",
+            default="after",
+            choices=get_args(P.StepStart),
+        ),
+        Column(
+            "reference",
+            "str",
+            "The step it follows (after) or joins (with); blank: the step on the row above. "
+            "Not used with start = at.",
+            default="",
+        ),
+        Column(
+            "delay",
+            "float",
+            "Wait before the step starts, from its start reference.",
+            "time",
+            "s",
+            default=0.0,
+            valid=(0.0, MAX_BUILD_TIME),
+        ),
+        Column(
+            "until",
+            "choice",
+            "When the step ends (blank: sealed for close, opened for open).",
+            default=None,
+            choices=get_args(P.StepUntil),
+        ),
+        Column(
+            "duration",
+            "float",
+            "How long the step lasts; required when until = time.",
+            "time",
+            "s",
+            default=None,
+            valid=(0.0, MAX_BUILD_TIME),
+            open_low=True,
+        ),
+        Column("source", "str", "Where the step comes from (procedure, OEM manual).", default=""),
     ),
     required=False,
 )
 
 TABLE_SHEETS: tuple[TableSheet, ...] = (PIPING, COMPONENTS, LIMITS, FUNCTIONS, UNCERTAINTY)
 TABLE_SHEETS += (MEASUREMENTS, CALIBRATION)  # issue 16
+TABLE_SHEETS += (BANKS, REGULATORS, SEQUENCES)  # the stack, contract section 5
+STACK_SHEETS = ("Banks", "Regulators", "Sequences")
 ALL_SHEET_NAMES = tuple(s.name for s in PARAMETER_SHEETS + TABLE_SHEETS)
 
 

@@ -115,7 +115,8 @@ def _about(wb: Workbook, title: str) -> None:
             False,
         ),
         (
-            "Table sheets (Piping, Components, Limits, Functions, Uncertainty): one row per "
+            "Table sheets (Piping, Components, Limits, Functions, Uncertainty and the others "
+            "below): one row per "
             "item below a header row whose units sit in brackets, e.g. 'length [m]'; pick "
             "another unit from the header cell's drop-down (every row of the column is in "
             "it). Hover over a header for its help. Add rows as needed; the note and source "
@@ -145,6 +146,19 @@ def _about(wb: Workbook, title: str) -> None:
             "Piping.roughness_factor), with its distribution, low and high in the row's unit "
             "and the source of the range; build then also runs a sensitivity and "
             "Latin-hypercube study. Study (optional): samples, seed, confidence, verdict_on.",
+            False,
+        ),
+        (
+            "The stack (optional): Banks (accumulator banks and regulated sources, surface "
+            "or subsea; a subsea precharge as set on deck), Regulators (each on a bank, with "
+            "a Cv where the data sheet gives one) and Sequences (eds, autoshear, "
+            "close_open_close ...: one step a row, starting at a time, after or with another "
+            "step). With any of them every Functions row names its supply (a regulator or a "
+            "bank) and the operator data its kind needs (a ram: piston and rod diameter and "
+            "stroke; an annular: closing pressure and close and open volumes; a valve or "
+            "connector: close volume and closing pressure), or a one-function workbook in "
+            "this folder or below. These sheets are read and validated; the stack simulation "
+            "is not built yet, and the report says so.",
             False,
         ),
         (
@@ -239,6 +253,10 @@ def _parameter_sheet(
     _protect(ws, allow_rows=False)
 
 
+# (sheet, column) -> the sheet whose first column lists the names the column may hold
+NAME_LISTS = {("Regulators", "bank"): "Banks", ("Sequences", "function"): "Functions"}
+
+
 def _header(col: S.Column, unit: str | None = None) -> str:
     if col.kind != "float" or col.dimension == "dimensionless":
         return col.name
@@ -307,6 +325,18 @@ def _table_sheet(
         if col.kind == "choice":
             dv = DataValidation(
                 type="list", formula1='"' + ",".join(col.choices) + '"', allow_blank=True
+            )
+            ws.add_data_validation(dv)
+            dv.add(f"{letter}2:{letter}{TABLE_ROWS_EDITABLE + 1}")
+        if (spec.name, col.name) in NAME_LISTS:
+            # a drop-down of the names entered on the sheet the column refers to; any
+            # text is still accepted (the validation rules check the name)
+            rows = f"$A$2:$A${TABLE_ROWS_EDITABLE + 1}"
+            dv = DataValidation(
+                type="list",
+                formula1=f"{quote_sheetname(NAME_LISTS[(spec.name, col.name)])}!{rows}",
+                allow_blank=True,
+                showErrorMessage=False,
             )
             ws.add_data_validation(dv)
             dv.add(f"{letter}2:{letter}{TABLE_ROWS_EDITABLE + 1}")

@@ -15,9 +15,9 @@ from pathlib import Path
 
 from bopreport.errors import InputError, Issue
 from bopreport.inputs import EchoSheet, LoadedWorkbook
-from bopreport.workbook import measurements, rules, uncertainty
+from bopreport.workbook import measurements, rules, stack_rules, uncertainty
 from bopreport.workbook import schema as S
-from bopreport.workbook.build import build
+from bopreport.workbook.build import build, stack_spec
 from bopreport.workbook.cells import MESSAGE_LIMIT, short
 from bopreport.workbook.reader import RawWorkbook, read_workbook
 from bopreport.workbook.sheets import (
@@ -80,10 +80,11 @@ def validate_raw(raw: RawWorkbook) -> LoadedWorkbook:
     rules.check(params, tables, issues)
     inputs = uncertainty.check(params, tables, issues)
     acceptance = measurements.check(params, tables, raw.path, issues)  # issue 16
+    files = stack_rules.check(params, tables, raw.path, issues)  # contract section 5
     built = None
     if not any(i.severity == "error" for i in issues):
         built = replace(build(params, tables), study=uncertainty.study(params, inputs))
-        built = replace(built, acceptance=acceptance)
+        built = replace(built, acceptance=acceptance, stack=stack_spec(params, tables, files))
     return LoadedWorkbook(
         raw.path,
         raw.sha256,
