@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import json
 import shutil
 import typing
 from collections.abc import Callable
@@ -15,6 +16,8 @@ import openpyxl
 import pytest
 
 from bopreport import parameters as P
+from bopreport import pipeline
+from bopreport.report.context import build_context
 from bopreport.workbook import schema as S
 from bopreport.workbook.build import SOURCES, source_key
 from bopreport.workbook.stack_rules import NOT_SIMULATED
@@ -312,3 +315,31 @@ def test_an_invalid_stack_is_exit_2_with_its_cell(tmp_path, run_cli):
     out = run_cli("validate", stack_workbook(tmp_path, CASES[0][0]))
     assert out.returncode == 2
     assert "Sequences!F4" in out.stdout + out.stderr
+
+
+def _quick(folder: Path) -> Path:
+    """The valid stack without the thesis workbook's studies (the build is then seconds)."""
+    path = stack_workbook(folder)
+    wb = openpyxl.load_workbook(path)
+    for sheet in ("Uncertainty", "Measurements", "Calibration"):
+        del wb[sheet]
+    wb.save(path)
+    return path
+
+
+def test_simulate_prints_the_warning(tmp_path, run_cli):
+    out = run_cli("simulate", _quick(tmp_path))
+    assert out.returncode in (0, 1), out.stderr  # 1: the thesis shear case fails its limit
+    assert "the stack simulation is not built yet" in out.stdout + out.stderr
+
+
+def test_build_prints_the_warning_and_puts_it_in_the_summary(tmp_path, run_cli):
+    path = _quick(tmp_path)
+    out = run_cli("build", path, "-o", tmp_path / "out")
+    assert out.returncode in (0, 1), out.stderr
+    assert "the stack simulation is not built yet" in out.stdout + out.stderr
+    doc = json.loads((tmp_path / "out" / "stack" / "results.json").read_text())
+    assert NOT_SIMULATED in doc["warnings"]
+    # the report's summary lists the build's warnings (section 1.4) from BuildResult.warnings
+    build = pipeline.build(path)
+    assert NOT_SIMULATED in build_context(build).build_warnings
