@@ -185,12 +185,8 @@ def test_a_function_workbook_is_checked_and_hashed(tmp_path):
     shutil.copy(THESIS, tmp_path / "functions" / "csr.xlsx")
     expected = hashlib.sha256((tmp_path / "functions" / "csr.xlsx").read_bytes()).hexdigest()
 
-    def edit(tables: dict[str, list]) -> None:
-        row = tables["Functions"][1]
-        row[11:14] = [None, None, None]  # no inline operator data: the workbook has them
-        row += [None, "functions/csr.xlsx"]
-
-    loaded = load_workbook(stack_workbook(tmp_path, edit))
+    # no inline operator data: the workbook has them
+    loaded = load_workbook(stack_workbook(tmp_path, _points_to("functions/csr.xlsx")))
     assert loaded.ok, [str(i) for i in loaded.errors]
     assert loaded.parameters.stack.files == (("functions/csr.xlsx", expected),)
 
@@ -209,6 +205,35 @@ def test_a_bad_function_workbook_is_an_error_at_its_cell(tmp_path, given, says):
     shutil.copy(THESIS, tmp_path.parent / "outside.xlsx")
     errors = _errors(stack_workbook(tmp_path, _set("Functions", 1, 15, given)))
     assert any(e.startswith("Functions!P3:") and says in e for e in errors), errors
+
+
+def _points_to(name: str) -> Edit:
+    def edit(tables: dict[str, list]) -> None:
+        row = tables["Functions"][1]
+        row[11:14] = [None, None, None]
+        row += [None, name]
+
+    return edit
+
+
+def test_a_function_workbook_with_problems_is_an_error_at_its_cell(tmp_path):
+    make_edited(tmp_path, {"Cylinder": {"piston_diameter": None}}, name="csr.xlsx")
+    errors = _errors(stack_workbook(tmp_path, _points_to("csr.xlsx")))
+    hit = [e for e in errors if e.startswith("Functions!P3:")]
+    assert hit and "has 1 problem" in hit[0] and "Cylinder!B2" in hit[0], errors
+
+
+def test_a_function_workbook_that_is_a_stack_is_refused(tmp_path):
+    stack_workbook(tmp_path, name="other.xlsx")
+    errors = _errors(stack_workbook(tmp_path, _points_to("other.xlsx")))
+    assert any(e.startswith("Functions!P3:") and "describes a stack" in e for e in errors)
+
+
+def test_workbooks_that_name_each_other_are_a_cycle_not_a_hang(tmp_path):
+    stack_workbook(tmp_path, _points_to("a.xlsx"), name="b.xlsx")
+    errors = _errors(stack_workbook(tmp_path, _points_to("b.xlsx"), name="a.xlsx"))
+    hit = [e for e in errors if e.startswith("Functions!P3:")]
+    assert hit and "cycle" in hit[0] and "a.xlsx -> b.xlsx -> a.xlsx" in hit[0], errors
 
 
 # ------------------------------------------------------------------- each error at its cell

@@ -11,11 +11,13 @@ reads as an answer for the stack (docs/contract.md section 5).
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from contextvars import ContextVar
 from pathlib import Path
 from typing import Any
 
-from bopreport.errors import Issue
+from bopreport.errors import InputError, Issue
+from bopreport.inputs import LoadedWorkbook
 from bopreport.units import quantity_text
 from bopreport.workbook import schema as S
 from bopreport.workbook.reader import safe_text
@@ -28,6 +30,10 @@ NOT_SIMULATED = (
 )
 WORKBOOK_SUFFIXES = (".xlsx", ".xlsm")
 MAX_FUNCTION_WORKBOOK_BYTES = 20_000_000  # a one-function workbook is well under 1 MB
+Loader = Callable[[Path], LoadedWorkbook]
+# the workbooks being read, outermost first: a function workbook that names one of them
+# (directly or through others) is a cycle, refused instead of read for ever
+_OPEN: ContextVar[tuple[Path, ...]] = ContextVar("open_workbooks", default=())
 
 # the operator data a function's kind needs when it has no workbook of its own
 # (MODEL: a ram's piston and stroke; an annular's closing pressure from the OEM chart and
@@ -198,6 +204,7 @@ def _functions(
     supplies: set[str],
     stack: bool,
     path: Path | None,
+    load: Loader | None,
 ) -> tuple[dict[str, dict[str, Any]], tuple[tuple[str, str], ...]]:
     """The Functions rows that name a supply, and the (name, SHA-256) of their workbooks."""
     fed = [(row, refs) for row, refs in _rows(table) if _name(row.get("supply"))]
@@ -236,7 +243,7 @@ def _functions(
             continue
         given = _name(row.get("workbook"))
         if given:
-            files += _hashed(found, given, refs, path)
+            files += _hashed(found, given, refs, path, load)
         elif not row.get("simulated"):  # the simulated row's data are the Cylinder sheet
             for key in NEEDS[kind]:
                 if row.get(key) is None:
@@ -264,8 +271,10 @@ def _subset(table: TableValues | None, rows: list) -> TableValues:
 
 
 def _hashed(
-    found: _Found, given: str, refs: dict[str, str], path: Path | None
+    found: _Found, given: str, refs: dict[str, str], path: Path | None, load: Loader | None
 ) -> list[tuple[str, str]]:
+    """The function workbook resolved, read and validated (when ``load`` is given), and
+    its SHA-256: of the bytes validated, or of the file when it is not read."""
     if path is None:
         found.error(
             "workbook cannot be resolved: this workbook was not read from a file",
@@ -276,11 +285,53 @@ def _hashed(
         return []
     try:
         resolved = function_workbook_path(given, path)
-        digest = hashlib.sha256(resolved.read_bytes()).hexdigest()
-    except (ValueError, OSError) as exc:
+    except ValueError as exc:
         found.error(str(exc), "Functions", refs, "workbook")
         return []
-    return [(given, digest)]
+    shown = safe_text(given)
+    if load is None:
+        try:
+            return [(given, hashlib.sha256(resolved.read_bytes()).hexdigest())]
+        except OSError as exc:
+            found.error(f"workbook '{shown}' cannot be read: {exc}", "Functions", refs, "workbook")
+            return []
+    open_now = _OPEN.get() or (path.resolve(),)
+    if resolved in open_now:
+        chain = " -> ".join(p.name for p in (*open_now, resolved))
+        found.error(
+            f"workbook '{shown}' is already being read ({chain}): the workbooks name each "
+            "other in a cycle",
+            "Functions",
+            refs,
+            "workbook",
+        )
+        return []
+    token = _OPEN.set((*open_now, resolved))
+    try:
+        loaded = load(resolved)
+    except InputError as exc:
+        found.error(f"workbook '{shown}': {exc.message}", "Functions", refs, "workbook")
+        return []
+    finally:
+        _OPEN.reset(token)
+    if not loaded.ok:
+        n = len(loaded.errors)
+        found.error(
+            f"workbook '{shown}' has {n} problem{'s' if n != 1 else ''} (first: "
+            f"{loaded.errors[0]}); bopreport validate lists them all",
+            "Functions",
+            refs,
+            "workbook",
+        )
+    elif loaded.parameters is not None and loaded.parameters.stack is not None:
+        found.error(
+            f"workbook '{shown}' describes a stack (Banks, Regulators or Sequences rows); a "
+            "function's workbook describes that one function",
+            "Functions",
+            refs,
+            "workbook",
+        )
+    return [(given, loaded.sha256)]
 
 
 def _sequences(
@@ -387,15 +438,19 @@ def check(
     tables: dict[str, TableValues],
     path: Path | None,
     issues: list[Issue],
+    load: Loader | None = None,
 ) -> tuple[tuple[str, str], ...]:
-    """Append the stack's issues; return the (name, SHA-256) of the function workbooks."""
+    """Append the stack's issues; return the (name, SHA-256) of the function workbooks.
+
+    ``load`` reads and validates a function workbook (validate.load_workbook); without
+    it a function workbook is only resolved and hashed."""
     del params  # the rules need only the tables; the signature is the other checks'
     stack = is_stack(tables)
     found = _Found()
     banks = _banks(found, tables.get("Banks"))
     regulators = _regulators(found, tables.get("Regulators"), banks)
     functions, files = _functions(
-        found, tables.get("Functions"), set(banks) | set(regulators), stack, path
+        found, tables.get("Functions"), set(banks) | set(regulators), stack, path, load
     )
     all_functions = {_name(r.get("function")) for r, _ in _rows(tables.get("Functions"))}
     _sequences(found, tables.get("Sequences"), functions, all_functions)

@@ -80,7 +80,7 @@ def validate_raw(raw: RawWorkbook) -> LoadedWorkbook:
     rules.check(params, tables, issues)
     inputs = uncertainty.check(params, tables, issues)
     acceptance = measurements.check(params, tables, raw.path, issues)  # issue 16
-    files = stack_rules.check(params, tables, raw.path, issues)  # contract section 5
+    files = stack_rules.check(params, tables, raw.path, issues, load_workbook)  # contract 5
     built = None
     if not any(i.severity == "error" for i in issues):
         built = replace(build(params, tables), study=uncertainty.study(params, inputs))
