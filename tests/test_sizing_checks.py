@@ -48,10 +48,10 @@ def test_a_5k_function_on_a_10k_stack_uses_its_own_rating():
     assert floors["16d3_b"] / PSI == pytest.approx(10000 / 7, rel=1e-12)
 
 
-def test_the_pressure_to_close_raises_the_2nd_edition_floor():
+def test_the_closing_pressure_raises_the_2nd_edition_floor():
     # An annular that needs 1,500 psi to close: the bank must still supply 1,500 psi,
     # whatever the minimum operating pressure the workbook gives (1,200 psi here).
-    annular = fn("annular", 9.81, kind="annular", pressure_to_close=1500 * PSI)
+    annular = fn("annular", 9.81, kind="annular", closing_pressure=1500 * PSI)
     ram = fn("ram", 12.2)
     sizing = size_stack((annular, ram), _bank(1000.0), 5000 * PSI, {"MOP given": 1200 * PSI})
     second = [r for r in sizing.rows if r.method in ("rp53", "16d2_a", "16d2_b")]
@@ -147,7 +147,7 @@ def test_subsea_floors_add_the_sea_head():
     sea = 1025.0 * 9.80665 * 1500.0
     assert sea / PSI == pytest.approx(2186.8, abs=0.1)
     ram = fn("shear ram", 30.0, closing_ratio=10.8)
-    annular = fn("annular", 40.0, kind="annular", pressure_to_close=1500 * PSI)
+    annular = fn("annular", 40.0, kind="annular", closing_pressure=1500 * PSI)
     floors, basis = minimum_pressures((ram, annular), 15000 * PSI, {}, ambient=sea)
     b_floor = max(15000 / 10.8, 1500.0) * PSI + sea
     assert floors["16d3_b"] == pytest.approx(b_floor, rel=1e-12)

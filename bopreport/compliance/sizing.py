@@ -355,11 +355,11 @@ def minimum_pressures(
     b = dict(base)
     c = dict(base)
     for f in functions:
-        if f.pressure_to_close is not None:
+        if f.closing_pressure is not None:
             name = f"{f.name}: pressure to close{sea}"
-            base[name] = b[name] = f.pressure_to_close + ambient
+            base[name] = b[name] = f.closing_pressure + ambient
             if f.well_control:
-                c[name] = f.pressure_to_close + ambient
+                c[name] = f.closing_pressure + ambient
     for f in functions:
         own = "own RWP" if f.rated_pressure is not None else "RWP"
         mop_b = function_mop(f, rwp, with_seal=False)
@@ -728,7 +728,7 @@ def _functions(params: Parameters, results: dict[str, Result]) -> tuple[SizingFu
                 simulated=f.simulated,
                 source=f.source or ("simulation" if f.simulated else ""),
                 rated_pressure=f.rated_pressure,
-                pressure_to_close=f.pressure_to_close,
+                closing_pressure=f.closing_pressure,
             )
         )
     return tuple(out)

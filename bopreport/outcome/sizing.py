@@ -116,7 +116,7 @@ class SizingFunction:
     simulated: bool
     source: str
     rated_pressure: float | None = None  # [Pa] the function's own; None: the stack's
-    pressure_to_close: float | None = None  # [Pa]
+    closing_pressure: float | None = None  # [Pa]
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -131,7 +131,7 @@ class SizingFunction:
             "simulated": self.simulated,
             "source": self.source,
             "rated_pressure_pa": self.rated_pressure,
-            "pressure_to_close_pa": self.pressure_to_close,
+            "closing_pressure_pa": self.closing_pressure,
         }
 
 

@@ -89,7 +89,7 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
             DASH if f.closing_ratio is None else f"{f.closing_ratio:.3g}",
             or_dash(f.mopflps, fmt_pressure),
             or_dash(f.rated_pressure, fmt_pressure),
-            or_dash(f.pressure_to_close, fmt_pressure),
+            or_dash(f.closing_pressure, fmt_pressure),
             "yes" if f.well_control else "no",
             f.source or DASH,
         )
