@@ -128,7 +128,8 @@ def test_rod_larger_than_piston(edited):
 def test_unit_of_wrong_dimension(edited):
     path = edited({"Supply": {"regulator_pressure": (1500, "kg")}})
     r = row_of("Supply", "regulator_pressure")
-    assert f"Supply!C{r}: unit 'kg' is not a pressure" in errors(path)
+    told = f"Supply!C{r}: unit 'kg' is not a pressure unit (such as Pa, kPa, MPa, bar)"
+    assert told in errors(path)
 
 
 def test_required_value_missing(edited):
@@ -425,3 +426,95 @@ def test_oem_constants_required_only_with_a_pipe(edited):
         f"(DrillPipe!B{row_of('DrillPipe', 'shear_method')}): OEM constant C1 (from the OEM "
         "bulletin)."
     ]
+
+
+# ----------------------------------------------------------------- data-sheet spellings
+
+
+def _loaded(edited, params):
+    path = edited(params)
+    read = load_workbook(path)
+    errs, warns = [str(i) for i in read.errors], [str(i) for i in read.warnings]
+    return (load_parameters(path) if not errs else None), errs, warns
+
+
+def test_capitals_and_choice_synonyms_of_a_data_sheet_are_read(edited):
+    """PSI, IN, 'Blind Shear Ram', 'Real Gas' as a data sheet writes them: the same
+    parameters as psi, in, blind_shear, real."""
+    loaded, errs, _ = _loaded(
+        edited,
+        {
+            "Supply": {"regulator_pressure": (1500, "PSI"), "gas_model": "Real Gas"},
+            "Project": {"ram_type": "Blind Shear Ram", "bore_size": (13.625, "IN")},
+        },
+    )
+    assert errs == []
+    p = loaded.parameters
+    assert p.supply.regulator_pressure == pytest.approx(1500 * 6894.757293168, rel=1e-12)
+    assert p.project.ram_type == "blind_shear"
+    assert p.supply.gas_model == "real"
+    assert p.project.bore_size == pytest.approx(13.625 * 0.0254, rel=1e-12)
+
+
+@pytest.mark.parametrize(("entered", "read"), [("BSR", "blind_shear"), ("Pipe Ram", "pipe")])
+def test_ram_type_synonyms(edited, entered, read):
+    loaded, errs, _ = _loaded(edited, {"Project": {"ram_type": entered}})
+    assert errs == [] and loaded.parameters.project.ram_type == read
+
+
+def test_choice_typo_gets_the_nearest_choice(edited):
+    _, errs, _ = _loaded(edited, {"Project": {"ram_type": "blind sheer"}})
+    r = row_of("Project", "ram_type")
+    assert any(
+        e.startswith(f"Project!B{r}: ram_type 'blind sheer' is not one of")
+        and e.endswith("did you mean 'blind_shear'?")
+        for e in errs
+    ), errs
+
+
+def test_absolute_pressure_is_read_as_gauge_and_said_at_the_cell(edited):
+    """1514.696 psia = 1500 psi gauge (minus 14.696 psi), with a warning at its cell."""
+    loaded, errs, warns = _loaded(edited, {"Supply": {"regulator_pressure": (1514.696, "psia")}})
+    assert errs == []
+    assert loaded.parameters.supply.regulator_pressure == pytest.approx(
+        1500 * 6894.757293168, rel=1e-9
+    )
+    r = row_of("Supply", "regulator_pressure")
+    assert any(
+        w.startswith(f"Supply!B{r}:")
+        and "absolute" in w
+        and "1500 psi gauge" in w
+        and "14.696 psi" in w
+        for w in warns
+    ), warns
+
+
+def test_absolute_unit_refused_for_a_modulus(edited):
+    _, errs, _ = _loaded(edited, {"Fluid": {"bulk_modulus": (200000, "psia")}})
+    assert any("bulk_modulus is not a pressure reading" in e for e in errs), errs
+
+
+@pytest.mark.parametrize(("entered", "psi"), [("10K", 10_000), ("15K", 15_000), ("5k", 5_000)])
+def test_pressure_class_in_a_rated_working_pressure(edited, entered, psi):
+    """API 16A classes: 10K is 10,000 psi."""
+    loaded, errs, warns = _loaded(edited, {"Project": {"rated_working_pressure": entered}})
+    assert errs == []
+    assert loaded.parameters.project.rated_working_pressure == pytest.approx(
+        psi * 6894.757293168, rel=1e-12
+    )
+    assert any(f"pressure class {psi:,} psi" in w for w in warns), warns
+
+
+def test_kelvin_is_not_advised_as_a_pressure_unit(edited):
+    """'10K' where no pressure class applies: never "enter 'K' as the unit"."""
+    _, errs, _ = _loaded(edited, {"Supply": {"regulator_pressure": "10K"}})
+    r = row_of("Supply", "regulator_pressure")
+    found = [e for e in errs if e.startswith(f"Supply!B{r}:")]
+    assert found and "as the unit" not in found[0] and "'K' is not a pressure unit" in found[0]
+    assert "temperature" in found[0]
+
+
+def test_ambiguous_case_is_refused_at_the_unit_cell(edited):
+    _, errs, _ = _loaded(edited, {"Supply": {"regulator_pressure": (10.3, "MPA")}})
+    r = row_of("Supply", "regulator_pressure")
+    assert any(e.startswith(f"Supply!C{r}:") and "'MPa' (megapascal)" in e for e in errs), errs

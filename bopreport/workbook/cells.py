@@ -9,6 +9,7 @@ the unit conversion (bopreport.units), the valid range (an error) and the usual 
 from __future__ import annotations
 
 import datetime as _dt
+import difflib
 import math
 import re
 from typing import Any
@@ -17,12 +18,15 @@ from bopreport.errors import Issue
 from bopreport.units import (
     COMMON_UNITS,
     UnitError,
+    absolute,
+    canonical,
+    dimension_of,
     is_unit_of,
     plain,
     quantity_text,
     to_si,
 )
-from bopreport.workbook.schema import Column, Key
+from bopreport.workbook.schema import CHOICE_SYNONYMS, Column, Key
 
 _NUMBER = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
 _THOUSANDS = re.compile(r"^[+-]?[1-9]\d{0,2}(,\d{3})+(\.\d+)?$")
@@ -216,11 +220,20 @@ def _choice_key(value: str) -> str:
 
 
 def _choice(item: Key | Column, value: Any) -> str:
+    """The choice a cell names: its own spelling in any case and separator, or a
+    synonym of schema.CHOICE_SYNONYMS; else Bad with the nearest choice."""
     entered = _choice_key(text(value))
     for c in item.choices:
         if entered == _choice_key(c):
             return c
-    raise Bad(f"{item.name} '{text(value)}' is not one of: {', '.join(item.choices)}")
+    meant = CHOICE_SYNONYMS.get(entered)
+    if meant in item.choices:
+        return meant
+    names = {_choice_key(c): c for c in item.choices}
+    names.update({k: v for k, v in CHOICE_SYNONYMS.items() if v in item.choices})
+    near = difflib.get_close_matches(entered, names, 1, 0.6)
+    hint = f"; did you mean '{names[near[0]]}'?" if near else ""
+    raise Bad(f"{item.name} '{text(value)}' is not one of: {', '.join(item.choices)}{hint}")
 
 
 def _yes_no(item: Key | Column, value: Any) -> bool:
@@ -271,6 +284,7 @@ def convert(
         return int(num), ""
     try:
         si = to_si(num, used_unit or None, item.dimension)
+        read_unit = _gauge(item, num, si, used_unit, issues, sheet, cell) if used_unit else ""
     except UnitError as exc:
         msg = str(exc)
         if msg == "unit missing":
@@ -288,7 +302,7 @@ def convert(
             exc.message += f"; did you mean {_either(num, other)}?"
         raise
     _check_slip(item, num, si, used_unit, unit_cell)
-    return si, used_unit
+    return si, read_unit
 
 
 def _typed_unit(
@@ -302,12 +316,26 @@ def _typed_unit(
 ) -> tuple[float, str]:
     """(number, unit) of a value typed with its unit; Bad where it cannot be read."""
     shown = f"{typed.number} {typed.unit}"
+    dim = item.dimension.replace("_", " ")
+    if _pressure_class(item, typed):
+        return _class_pressure(item, typed, header_unit, issues, sheet, cell)
     if not in_table or item.kind != "float" or item.dimension == "dimensionless":
+        if (
+            item.kind == "float"
+            and item.dimension != "dimensionless"
+            and not is_unit_of(typed.unit, item.dimension)
+        ):
+            other = dimension_of(typed.unit)
+            kind = f" ('{typed.unit}' is a {other.replace('_', ' ')} unit)" if other else ""
+            raise Bad(
+                f"{item.name} '{shown}': '{typed.unit}' is not a {dim} unit{kind}; enter "
+                f"the number in the value cell and a {dim} unit such as "
+                f"'{item.unit}' in the unit cell"
+            )
         raise Bad(
             f"{item.name} '{shown}' has the unit typed into the value; enter "
             f"{typed.number} as the value and '{typed.unit}' as the unit"
         )
-    dim = item.dimension.replace("_", " ")
     if not is_unit_of(typed.unit, item.dimension):
         raise Bad(
             f"{item.name} '{shown}': '{typed.unit}' is not a {dim} unit; a table cell holds "
@@ -329,6 +357,102 @@ def _typed_unit(
             )
         )
     return num, typed.unit
+
+
+# An absolute pressure unit states a reading: refused where the value is a modulus, a
+# strength or a difference of pressures (subtracting the atmosphere would be wrong).
+NOT_A_READING = (
+    "bulk_modulus",
+    "yield_strength",
+    "tensile_strength",
+    "regulator_drop",
+    "fit_pressure_uncertainty",
+)
+
+
+def _gauge(
+    item: Key | Column,
+    num: float,
+    si: float,
+    unit: str,
+    issues: list[Issue],
+    sheet: str,
+    cell: str,
+) -> str:
+    """The unit as read ("PSI" -> psi); an absolute pressure unit said at the cell and
+    replaced by its gauge unit (the report's numbers are gauge)."""
+    reading = absolute(unit)
+    if reading is None:
+        return canonical(unit, item.dimension)
+    gauge, atmosphere = reading
+    if item.name in NOT_A_READING:
+        raise UnitError(
+            f"unit '{unit}' is an absolute pressure; {item.name} is not a pressure reading "
+            f"(a modulus, strength or difference): enter it in '{gauge}'"
+        )
+    issues.append(
+        Issue(
+            "warning",
+            f"{item.name} {fmt(num)} {unit} is an absolute pressure; read as "
+            f"{quantity_text(si, gauge, 'pressure', 6)} gauge (absolute minus the standard "
+            f"atmosphere {plain(atmosphere, 6)} {gauge})",
+            sheet,
+            cell,
+            item.name,
+        )
+    )
+    return gauge
+
+
+# API 16A rates equipment in classes written 2K, 3K, 5K, 10K, 15K, 20K: thousands of psi.
+PRESSURE_CLASSES = (2, 3, 5, 10, 15, 20)
+
+
+def _pressure_class(item: Key | Column, typed: UnitInValue) -> bool:
+    return (
+        item.dimension == "pressure"
+        and "rated" in item.name
+        and typed.unit in ("K", "k")
+        and typed.number.isdigit()
+    )
+
+
+def _class_pressure(
+    item: Key | Column,
+    typed: UnitInValue,
+    unit_cell: str,
+    issues: list[Issue],
+    sheet: str,
+    cell: str,
+) -> tuple[float, str]:
+    """'10K' in a rated working pressure: the API 16A class, 10,000 psi."""
+    shown = f"{typed.number}{typed.unit}"
+    thousands = int(typed.number)
+    psi = thousands * 1000
+    if thousands not in PRESSURE_CLASSES:
+        classes = ", ".join(f"{c}K" for c in PRESSURE_CLASSES)
+        raise Bad(
+            f"{item.name} '{shown}' is not an API 16A pressure class ({classes}); enter "
+            "the rated working pressure as a number with its unit, e.g. 10000 psi"
+        )
+    if unit_cell and not (
+        is_unit_of(unit_cell, "pressure")
+        and math.isclose(to_si(1.0, unit_cell, "pressure"), to_si(1.0, "psi", "pressure"))
+    ):
+        raise Bad(
+            f"{item.name} '{shown}' is a pressure class in psi ({psi} psi) but the unit "
+            f"cell says '{unit_cell}'; enter {psi} with the unit psi"
+        )
+    issues.append(
+        Issue(
+            "warning",
+            f"{item.name} '{shown}' read as the API 16A pressure class {psi:,} psi",
+            sheet,
+            cell,
+            item.name,
+        )
+    )
+    return float(psi), "psi"
 
 
 # A slip of the unit lands the value a factor of the units' ratio (in/m 39, psi/bar 14.5,

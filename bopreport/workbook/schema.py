@@ -143,6 +143,67 @@ class TableSheet:
         raise KeyError(name)
 
 
+# Other names data sheets give a choice, read as the choice they name (only in a cell
+# whose choices hold it). Keys are written as cells.py compares them: lower case, words
+# joined by '_' ("Blind Shear Ram" -> blind_shear_ram). A shearing blind ram (SBR) shears
+# and seals: blind_shear; a casing shear ram (CSR) shears and does not seal: shear.
+CHOICE_SYNONYMS: dict[str, str] = {
+    # RamType
+    "blind_shear_ram": "blind_shear",
+    "bsr": "blind_shear",
+    "shear_blind": "blind_shear",
+    "shear_blind_ram": "blind_shear",
+    "shearing_blind_ram": "blind_shear",
+    "sbr": "blind_shear",
+    "shear_ram": "shear",
+    "casing_shear_ram": "shear",
+    "casing_shear": "shear",
+    "csr": "shear",
+    "blind_ram": "blind",
+    "pipe_ram": "pipe",
+    "variable_bore": "vbr",
+    "variable_bore_ram": "vbr",
+    "variable_ram": "vbr",
+    # Preventer / FunctionKind
+    "ram_preventer": "ram",
+    "ram_type": "ram",
+    "ram_bop": "ram",
+    "annular_preventer": "annular",
+    "annular_bop": "annular",
+    # StackType
+    "surface_bop": "surface",
+    "surface_stack": "surface",
+    "subsea_bop": "subsea",
+    "subsea_stack": "subsea",
+    # GasModel
+    "real_gas": "real",
+    "real_gas_isothermal": "real",
+    "real_isothermal": "real",
+    "real_gas_adiabatic": "real_adiabatic",
+    "real_gas_isentropic": "real_adiabatic",
+    "real_isentropic": "real_adiabatic",
+    "ideal_gas_isothermal": "isothermal",
+    "ideal_isothermal": "isothermal",
+    "boyle": "isothermal",
+    "ideal_gas_adiabatic": "adiabatic",
+    "ideal_adiabatic": "adiabatic",
+    "isentropic": "adiabatic",
+    # SupplyMode
+    "regulator": "regulated",
+    "regulated_supply": "regulated",
+    "accumulators": "accumulator",
+    "accumulator_bank": "accumulator",
+    # lines
+    "closing": "close",
+    "opening": "open",
+    # ComponentRole
+    "spm": "spm_valve",
+    "sub_plate_mounted_valve": "spm_valve",
+    # Distribution
+    "gaussian": "normal",
+    "log_normal": "lognormal",
+}
+
 PARAMETER_HEADER = ("Parameter", "Value", "Unit", "Note", "Source")
 # issue 12.6: Note is the template's help, Source the user's provenance (what the report
 # prints). A workbook without a Source column (the older four-column format) is read too.
