@@ -38,7 +38,12 @@ STAGES = (
     ("drawing the plots", "figures"),
     ("rendering the PDF", "PDF"),
 )
-REGULATOR = ("pressure margin", "minimum regulator pressure", "closing time at")
+REGULATOR = (
+    "pressure margin",
+    "minimum regulator pressure",
+    "closing time at",
+    "closing-time curve",
+)
 
 
 def stage_of(line: str) -> str:

@@ -155,6 +155,7 @@ def _build_one(
         write_outputs(result, out_dir, progress=progress)
     finally:
         printer.stop()
+    printer.finish(f"{shown(file)} built")
     click.echo(f"{shown(file)}: {result.verdict} -> {shown(out_dir / 'report.pdf')}")
     _print_closings(result)
     for sid, why in result.skipped.items():

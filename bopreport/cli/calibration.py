@@ -48,6 +48,7 @@ def calibrate(file: Path, output: Path, quiet: bool) -> None:
             write_calibration(loaded, fit, out_dir)
         finally:
             printer.stop()
+    printer.finish(f"{shown(file)} calibrated")
     click.echo(f"{shown(file)}: {fit.fitted_to} -> {shown(out_dir / 'calibrated.xlsx')}")
     for p in fit.parameters:
         se = "no standard error" if p.standard_error is None else f"+/- {p.standard_error:.4g}"

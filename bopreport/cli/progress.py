@@ -1,72 +1,115 @@
-"""Progress of a build or a calibration on stderr: a status line and a study's bar on a
-terminal, a line every few seconds of a study otherwise."""
+"""Progress of a build or a calibration.
+
+On a terminal (stderr): one rich line with a spinner, the stage, a bar with ``done/total``
+while a study counts its runs (uncertainty samples, the regulator's closing-time curve and
+search steps) and the time elapsed. Off a terminal (a log file, CI): one line per stage,
+``  12.3 s  simulating scenario_1`` (the time since the build started), a study's count at
+most every LINE_EVERY seconds, and the total at the end, so that a log shows where the
+time went. When only stdout goes to a file, those lines go to it too.
+"""
 
 from __future__ import annotations
 
 import math
+import sys
 import time
-from collections.abc import Callable
-from typing import Any
+from typing import Any, TextIO
 
 import click
 
 
-def _progress_printer(enabled: bool) -> tuple[Callable[[str], None], Any]:
-    """A rich status line on a terminal; nothing otherwise."""
-    if not enabled:
-        return (lambda _msg: None), None
-    from rich.console import Console
-
-    console = Console(stderr=True)
-    status = console.status("starting")
-    status.start()
-    return (lambda msg: status.update(msg)), status
+def _elapsed(seconds: float) -> str:
+    return f"{seconds:6.1f} s"
 
 
 class _StudyProgress:
-    """Progress of a build: the status line for stages, a bar while a study counts samples
-    on a terminal; without a terminal, one line every LINE_EVERY seconds of a study."""
+    """The ``progress`` callback of a build (see bopreport.studies.Progress): a str is a
+    stage; a :class:`~bopreport.studies.Count` (a str with ``done`` and ``total``) is a
+    step of a study."""
 
-    LINE_EVERY = 5.0  # [s]
+    LINE_EVERY = 5.0  # [s] between two lines of one study off a terminal
 
-    def __init__(self, terminal: bool, quiet: bool):
+    def __init__(self, terminal: bool, quiet: bool, log: TextIO | None = None):
         self.terminal, self.quiet = terminal, quiet
-        self.show, self.status = _progress_printer(terminal and not quiet)
+        self.start = time.monotonic()
+        self.last = -math.inf
+        self.study: tuple[str, int] | None = None  # the study whose counts are shown
         self.bar: Any = None
         self.task: Any = None
-        self.last = -math.inf
+        # lines: to stderr off a terminal; to stdout when only stdout is redirected
+        self.log = log
+        if self.log is None and not quiet:
+            if not terminal:
+                self.log = sys.stderr
+            elif not sys.stdout.isatty():
+                self.log = sys.stdout
+        if terminal and not quiet:
+            self._start_bar()
 
+    # ------------------------------------------------------------------ callback
     def __call__(self, msg: str) -> None:
-        total = getattr(msg, "total", None)
-        if total is None:
-            self.show(msg)
-            return
         if self.quiet:
             return
-        if not self.terminal:
-            now = time.monotonic()
-            if now - self.last >= self.LINE_EVERY or msg.done >= total:
-                click.echo(f"  {msg}", err=True)
-                self.last = now
+        total = getattr(msg, "total", None)
+        now = time.monotonic()
+        if total is None:
+            self.study = None
+            self._line(f"{_elapsed(now - self.start)}  {msg}")
+            self._show(str(msg), None, None)
             return
-        self._bar(msg.split(":")[0], msg.done, total)
+        what = (msg.split(":")[0], total)  # one study: its name and its count
+        first = what != self.study
+        self.study = what
+        if first or now - self.last >= self.LINE_EVERY or msg.done >= total:
+            self._line(f"{_elapsed(now - self.start)}  {msg}")
+            self.last = now
+        self._show(str(msg), msg.done, total)
 
-    def _bar(self, what: str, done: int, total: int) -> None:
-        from rich.progress import Progress
+    def finish(self, what: str = "done") -> None:
+        """The last line: the whole time."""
+        if not self.quiet:
+            self._line(f"{_elapsed(time.monotonic() - self.start)}  {what}")
 
+    # ------------------------------------------------------------------ output
+    def _line(self, text: str) -> None:
+        if self.log is not None:
+            click.echo(f"  {text}", file=self.log)
+            self.log.flush()
+
+    def _start_bar(self) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, ProgressColumn, SpinnerColumn, TextColumn
+        from rich.text import Text
+
+        start = self.start
+
+        class Since(ProgressColumn):  # the build's time, not the task's
+            def render(self, task: Any) -> Text:
+                spent = int(time.monotonic() - start)
+                return Text(f"{spent // 60}:{spent % 60:02d}", style="progress.elapsed")
+
+        self.bar = Progress(
+            SpinnerColumn(),
+            TextColumn("{task.description}"),
+            BarColumn(),
+            TextColumn("{task.fields[count]}"),
+            Since(),
+            console=Console(stderr=True),
+            transient=True,
+        )
+        self.bar.start()
+        self.task = self.bar.add_task("starting", total=None, count="")
+
+    def _show(self, text: str, done: int | None, total: int | None) -> None:
         if self.bar is None:
-            if self.status is not None:
-                self.status.stop()
-            self.bar = Progress(
-                transient=True, console=self.status.console if self.status else None
-            )
-            self.bar.start()
-            self.task = self.bar.add_task(what, total=total)
-        self.bar.update(self.task, completed=done)
-        if done >= total:
-            self.stop_bar()
-            if self.status is not None:
-                self.status.start()
+            return
+        if total is None:  # a stage: a new task without a total (rich keeps a total once set)
+            self.bar.remove_task(self.task)
+            self.task = self.bar.add_task(text, total=None, count="")
+            return
+        self.bar.update(
+            self.task, description=text, total=total, completed=done, count=f"{done}/{total}"
+        )
 
     def stop_bar(self) -> None:
         if self.bar is not None:
@@ -75,5 +118,3 @@ class _StudyProgress:
 
     def stop(self) -> None:
         self.stop_bar()
-        if self.status is not None:
-            self.status.stop()

@@ -24,7 +24,7 @@ from bopreport.parameters import Limit, Parameters
 from bopreport.simulation.requirement import seal_criterion, static_balance
 from bopreport.simulation.results import Times
 from bopreport.simulation.solver import simulate_times
-from bopreport.studies import Progress, quiet
+from bopreport.studies import Count, Progress, quiet
 from bopreport.studies.paths import replace_path
 
 CURVE_POINTS = 7  # regulator pressures on the closing-time curve, per scenario
@@ -171,7 +171,15 @@ def minimum_regulator_pressure(
         if p == base and p not in runs.runs:
             return -1.0  # the floor: the ram cannot move or cannot seal
         if p not in runs.runs:
-            progress(f"{scenario}: minimum regulator pressure, trying {p / PSI:.0f} psi")
+            step = runs.made - made0 + 1
+            progress(
+                Count(
+                    f"{scenario}: minimum regulator pressure, run {step} (at most "
+                    f"{SEARCH_MAX_SIMULATIONS}), trying {p / PSI:.0f} psi",
+                    step,
+                    SEARCH_MAX_SIMULATIONS,
+                )
+            )
         seal = runs.at(p, purpose).seal_time
         if narrow(*_bracket(runs, limit, base, ceiling)):
             raise _Narrow
@@ -215,7 +223,15 @@ def closing_curve(
     seal: list[float | None] = [None] * CURVE_POINTS
     for i in reversed(range(CURVE_POINTS)):
         p = pressures[i]
-        progress(f"{scenario}: closing time at {p / PSI:.0f} psi")
+        done = CURVE_POINTS - 1 - i
+        progress(
+            Count(
+                f"{scenario}: closing-time curve, {done + 1} of {CURVE_POINTS} at "
+                f"{p / PSI:.0f} psi",
+                done,
+                CURVE_POINTS,
+            )
+        )
         r = runs.at(p, "closing-time curve")
         closing[i], seal[i] = r.closing_time, r.seal_time
         if r.closing_time is None:
