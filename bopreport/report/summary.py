@@ -294,6 +294,7 @@ def required_volume_note(build: BuildResult) -> str:
     return (
         f"Required volume: the fluid the bank must deliver for this function, {terms}, "
         f"= {fmt_volume(build.accumulator[0].required_volume)}. Usable volume: what the bank "
-        "delivers between its charge and the pressure required, under each gas model; stored "
-        "volume: its gas volume at the charge pressure."
+        "delivers between its charge and the pressure required, under each gas model; fluid "
+        "stored: the control fluid the bank holds at its charge pressure (bottle volume less "
+        "the gas volume at charge), of which the usable volume is the part delivered."
     )
