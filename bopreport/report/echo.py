@@ -115,7 +115,21 @@ def _unused(r: EchoRow) -> bool:
     return r.entered == "" and r.si == "" and not r.default_used
 
 
+def _blank_columns(header: tuple[str, ...], rows: tuple[tuple[str, ...], ...]) -> set[int]:
+    """Columns blank in every row: listed by name under the table, not drawn (a sheet
+    with many optional columns, such as Functions with the stack's, would not fit)."""
+    return {
+        i
+        for i in range(len(header))
+        if all(len(row) <= i or row[i].strip() == "" for row in rows)
+    }
+
+
 def _entered_table(header: tuple[str, ...], rows: tuple[tuple[str, ...], ...]) -> InputTable:
+    blank = _blank_columns(header, rows)
+    keep = [i for i in range(len(header)) if i not in blank]
+    header = tuple(header[i] for i in keep)
+    rows = tuple(tuple(row[i] if i < len(row) else "" for i in keep) for row in rows)
     # a column is right-aligned when every filled cell is a number and one is filled
     num = tuple(
         all(_NUMERIC.match(row[i]) or row[i] == "" for row in rows)
@@ -154,8 +168,13 @@ def input_sheets(build: BuildResult) -> tuple[InputSheet, ...]:
                 for c in ("well_pressure", "fluid_temperature", "close_volume", "trace_file")
             )
         )
+        blank_columns: tuple[str, ...] = ()
         if es.table is not None and es.table.rows and not shown_in_section_3:
-            tables.append(_entered_table(tuple(es.table.header), tuple(es.table.rows)))
+            header, entered = tuple(es.table.header), tuple(es.table.rows)
+            tables.append(_entered_table(header, entered))
+            blank_columns = tuple(
+                header[i].split(" [")[0] for i in sorted(_blank_columns(header, entered))
+            )
         # the model's table only where it differs from the entered one (issue 12.8: no
         # duplicated tables): segments with a count, components given by Cv
         if es.name == "Piping" and _column_used(es.table, "count", "1"):
@@ -186,7 +205,7 @@ def input_sheets(build: BuildResult) -> tuple[InputSheet, ...]:
             empty = ""
         # issue 12.8: a default is listed once, with its value, in section 4.1
         rows = tuple(_input_row(r) for r in es.rows if not _unused(r) and not r.default_used)
-        unused = tuple(r.key for r in es.rows if _unused(r))
+        unused = tuple(r.key for r in es.rows if _unused(r)) + blank_columns
         sheets.append(
             InputSheet(es.name, es.description, es.present, rows, tuple(tables), empty, unused)
         )
