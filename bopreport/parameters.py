@@ -348,6 +348,10 @@ class Limit:
     wording: str = ""  # "shall" | "should" | "not known"
     evidence: str = ""  # "primary" | "secondary" | "none" (no public source found)
     limit_sets: tuple[str, ...] = ()  # the LIMIT_SETS the row belongs to
+    # a Limits sheet row only: where it was read ("Limits!I3" for its limit, and the cell
+    # of its source), so that an override of a shipped row is named by its cell
+    cell: str = ""
+    source_cell: str = ""
 
 
 @dataclass(frozen=True)

@@ -24,12 +24,19 @@ from bopreport.compliance.checks import (
     shear_check,
     time_checks,
 )
-from bopreport.compliance.limits import governing_limits, horizon, set_reason
+from bopreport.compliance.limits import (
+    governing_limits,
+    horizon,
+    limit_overrides,
+    override_issues,
+    override_text,
+    set_reason,
+)
 from bopreport.compliance.line_model import lumped_line_warning
 from bopreport.compliance.operator import operator_pressure_check
 from bopreport.compliance.regulatory import regulatory_quantities
 from bopreport.compliance.sizing import sizing_warning, stack_sizing
-from bopreport.errors import InputError, SimulationError
+from bopreport.errors import InputError, Issue, SimulationError
 from bopreport.inputs import LoadedWorkbook
 from bopreport.outcome import (
     BuildResult,
@@ -58,7 +65,7 @@ from bopreport.studies.uncertainty import quantile_verdict, uncertainty_study
 from bopreport.workbook.calibrated import calibrated_workbook
 from bopreport.workbook.schema import MAX_BUILD_TIME
 from bopreport.workbook.traces import trace_path
-from bopreport.workbook.validate import load_parameters, load_workbook
+from bopreport.workbook.validate import load_workbook
 
 
 class Budget:
@@ -98,9 +105,35 @@ def _budget(progress: Progress, params: Parameters) -> Budget:
     return budget
 
 
+def standards_issues(params: Parameters) -> list[Issue]:
+    """What only the compliance layer can see in a valid workbook (the workbook package
+    never imports it): Limits rows that replace shipped rows (a warning naming the shipped
+    value; an error where a row loosens one without a document)."""
+    return override_issues(params)
+
+
+def check_workbook(path: str | Path) -> LoadedWorkbook:
+    """``load_workbook`` and :func:`standards_issues`: every problem with its cell, in one
+    pass; ``parameters`` is None when there is an error (``bopreport validate``)."""
+    loaded = load_workbook(path)
+    if loaded.parameters is None:
+        return loaded
+    more = standards_issues(loaded.parameters)
+    issues = (*loaded.issues, *more)
+    ok = not any(i.severity == "error" for i in issues)
+    return dataclasses.replace(loaded, issues=issues, parameters=loaded.parameters if ok else None)
+
+
 def _load(path: str | Path) -> tuple[LoadedWorkbook, Parameters]:
-    loaded = load_parameters(path)
-    assert loaded.parameters is not None  # load_parameters raises otherwise
+    loaded = check_workbook(path)
+    if not loaded.ok:
+        n = len(loaded.errors)
+        raise InputError(
+            f"{loaded.path}: {n} problem{'s' if n != 1 else ''} found",
+            list(loaded.issues),
+            file=str(loaded.path),
+        )
+    assert loaded.parameters is not None
     return loaded, loaded.parameters
 
 
@@ -209,6 +242,7 @@ def build(
         verdict, reason = quantile_verdict((verdict, reason), spread, accumulator, gas)
     measured = run_measurements(params, t_end, progress)  # issue 16
     progress("assessing the results")
+    overrides = limit_overrides(params)
     warnings = all_warnings(loaded, results)
     warnings += tuple(w for w in (sizing_warning(sizing), lumped_line_warning(params, checks)) if w)
     if operator is not None and not operator.passed:
@@ -232,8 +266,9 @@ def build(
         sizing=sizing,
         limit_set=params.project.limit_set,
         limit_set_reason=set_reason(
-            params.project.limit_set, "Project.limit_set" not in params.defaults_used
+            params.project.limit_set, "Project.limit_set" not in params.defaults_used, overrides
         ),
+        limit_overrides=tuple(override_text(o) for o in overrides),
         uncertainty=spread,
         measurements=measured,
         answers=answers,
@@ -291,7 +326,7 @@ def write_calibration(loaded: LoadedWorkbook, fit: CalibrationResult, out_dir: s
         for name in dict.fromkeys(r.trace.file for r in runs if r.trace is not None):
             out.write_bytes(name, trace_path(name, loaded.path).read_bytes())
         out.write_bytes("calibrated.xlsx", xlsx)
-        check = load_workbook(out.path("calibrated.xlsx"))
+        check = check_workbook(out.path("calibrated.xlsx"))
         if not check.ok:
             raise calibration.CalibrationError(
                 "calibrated.xlsx would not validate (nothing was written): "

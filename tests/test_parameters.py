@@ -80,7 +80,10 @@ def test_every_field_is_fed_by_a_key_of_its_sheet():
     """build.SOURCES maps each field to a workbook key; none is left unread by mistake."""
     derived = {  # shipped limits only
         (P.Limit, name)
-        for name in ("secondary_source", "note", "wording", "evidence", "limit_sets")
+        for name in (
+            *("secondary_source", "note", "wording", "evidence", "limit_sets"),
+            *("cell", "source_cell"),  # where a Limits row was read, not a value
+        )
     } | {(P.MeasuredRun, "cell")}  # where a run was read, not a value
     for cls in SOURCES:
         for f in dataclasses.fields(cls):

@@ -38,13 +38,13 @@ def template(file: Path, force: bool) -> None:
 @_guard
 def validate(files: tuple[Path, ...], as_json: bool, strict: bool) -> None:
     """Check workbooks and list every problem with its sheet and cell."""
-    from bopreport.workbook.validate import load_workbook
+    from bopreport.pipeline import check_workbook
 
     worst = 0
     report = []
     for file in files:
         try:
-            loaded = load_workbook(file)
+            loaded = check_workbook(file)
             issues = list(loaded.issues)
         except InputError as exc:
             issues = exc.issues or [Issue("error", exc.message)]

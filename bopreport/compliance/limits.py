@@ -20,10 +20,12 @@ import csv
 import io
 import math
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 
 from bopreport.constants import INCH
+from bopreport.errors import Issue
 from bopreport.parameters import Limit, Parameters
 
 STACK_TYPES = ("surface", "subsea")
@@ -60,28 +62,42 @@ EVIDENCE = ("primary", "secondary", "none")
 
 # --------------------------------------------------------------------------- limit sets
 # Which shipped rows a build checks (Project.limit_set); the user's Limits sheet rows
-# apply in every set. Each set says why it exists; the report prints that sentence.
-LIMIT_SETS: dict[str, str] = {
-    "us_ocs": (
-        "the editions US offshore regulation incorporates by reference, 30 CFR 250.198: "
-        "API Std 53 4th ed. (Nov 2012) with Addendum 1 (Jul 2016) and API Spec 16D 2nd ed. "
-        "(Jul 2004, reaffirmed 2013)"
-    ),
-    "norsok": "NORSOK D-001 Rev. 3 (Dec 2012), the latest revision found (Norwegian shelf)",
-    "api_latest": "the newest API editions: API Std 53 5th ed. (2018) and API Spec 16D 3rd ed. "
-    "(Nov 2018), whose numbers could not be checked against their text",
-    "all": "every shipped row of every set, so that a PASS holds under each of them",
-}
+# apply in every set. The sets are data (``limit_sets.csv`` beside ``limits.csv``: name,
+# a short phrase for the workbook's description, and the sentence the report prints on
+# why the set exists), so that a new set is one record there and its name in the
+# ``limit_sets`` column of the rows it holds. ``all`` is every shipped row.
+SHIPPED_SETS_FILE = "bopreport/compliance/data/limit_sets.csv"
+ALL_SETS = "all"
+
+
+def _read_limit_sets() -> tuple[dict[str, str], dict[str, str]]:
+    data = resources.files("bopreport.compliance").joinpath("data").joinpath("limit_sets.csv")
+    reader = csv.DictReader(io.StringIO(data.read_text(encoding="utf-8")))
+    if tuple(reader.fieldnames or ()) != ("name", "short", "description"):
+        raise LimitDataError(f"{SHIPPED_SETS_FILE}: the header must be name,short,description")
+    long: dict[str, str] = {}
+    short: dict[str, str] = {}
+    for line_no, raw in enumerate(reader, start=2):
+        name = raw["name"].strip()
+        if not name or name in long or not raw["description"].strip():
+            raise LimitDataError(f"{SHIPPED_SETS_FILE} line {line_no}: a blank or repeated set")
+        long[name], short[name] = raw["description"].strip(), raw["short"].strip()
+    if ALL_SETS not in long:
+        raise LimitDataError(f"{SHIPPED_SETS_FILE}: the set '{ALL_SETS}' is missing")
+    return long, short
+
+
+class LimitDataError(ValueError):
+    """The shipped limits file is malformed (a packaging fault, not a user error)."""
+
+
+LIMIT_SETS, LIMIT_SET_SHORT = _read_limit_sets()
 DEFAULT_LIMIT_SET = "all"
 DEFAULT_SET_REASON = (
     "default: the workbook names no jurisdiction, and checking every set is the reading "
     "that cannot give a more optimistic verdict than any one of them (set Project.limit_set "
     "to us_ocs for a BSEE review, norsok for the Norwegian shelf)"
 )
-
-
-class LimitDataError(ValueError):
-    """The shipped limits file is malformed (a packaging fault, not a user error)."""
 
 
 # --------------------------------------------------------------------------- loading
@@ -300,12 +316,156 @@ def limits_in_set(limits: Iterable[Limit], limit_set: str) -> tuple[Limit, ...]:
     return tuple(lim for lim in limits if limit_set == "all" or limit_set in lim.limit_sets)
 
 
-def set_reason(limit_set: str, chosen: bool) -> str:
-    """Why this set of limits is checked: its content, and who chose it."""
+def set_reason(limit_set: str, chosen: bool, overrides: Sequence[Override] = ()) -> str:
+    """Why this set of limits is checked: its content, who chose it, and which shipped
+    rows the workbook's Limits sheet replaces (then the set is no longer "every shipped
+    row" as shipped, and the sentence says so)."""
     if limit_set not in LIMIT_SETS:
         raise ValueError(f"limit_set {limit_set!r} must be one of {', '.join(LIMIT_SETS)}")
     why = "chosen on the workbook (Project.limit_set)" if chosen else DEFAULT_SET_REASON
-    return f"{limit_set}: {LIMIT_SETS[limit_set]}; {why}"
+    text = f"{limit_set}: {LIMIT_SETS[limit_set]}; {why}"
+    replaced = {id(s): s for o in overrides for s in o.replaced}
+    if replaced:
+        n = len(replaced)
+        loosened = sum(o.loosens for o in overrides)
+        text += (
+            f"; EXCEPT {n} shipped row{'s' if n != 1 else ''} the workbook's Limits sheet "
+            f"replaces ({', '.join(o.row.cell or 'Limits sheet' for o in overrides)})"
+            + (
+                f"; {loosened} of the workbook's rows {'is' if loosened == 1 else 'are'} "
+                "looser than shipped: the verdict does not hold under the set as shipped"
+                if loosened
+                else ""
+            )
+        )
+    return text
+
+
+# --------------------------------------------------------------------------- overrides
+# A Limits row with the key of shipped rows replaces them (merge_limits). That is how a
+# company or a newer edition is entered, and also how a 30 s limit becomes 1e9 s: so
+# every replacement is named (a warning at the row's cell, a line on page 1), and a row
+# that loosens a shipped limit must name the document that allows it (else exit 2).
+
+# Sources that name no document ("n/a", "see above"): too short, or a placeholder.
+_NO_DOCUMENT = {"n/a", "na", "none", "tbd", "tba", "see above", "unknown", "-", "?"}
+_NO_DOCUMENT |= {"workbook limits sheet"}  # what a blank source becomes (workbook/build.py)
+
+
+def names_a_document(source: str) -> bool:
+    """Does a Limits row's source name something a reviewer can look up (a document)?
+
+    At least three letters or digits and not a placeholder ("n/a", "tbd", "see above").
+    A blank source reads as "workbook Limits sheet", which names nothing.
+    """
+    text = " ".join(source.split()).casefold()
+    return sum(ch.isalnum() for ch in text) >= 3 and text not in _NO_DOCUMENT
+
+
+@dataclass(frozen=True)
+class Override:
+    """A workbook Limits row that replaces shipped rows of its key.
+
+    ``relaxed``: the replaced shipped row, on a bore range the user's row also covers,
+    with the smallest limit below the user's (None: the row does not loosen any);
+    ``dropped``: the replaced shipped rows that applied to this BOP when none of the
+    user's rows of the key does (a band removed, which loosens the check as much).
+    """
+
+    row: Limit
+    replaced: tuple[Limit, ...]
+    relaxed: Limit | None = None
+    dropped: tuple[Limit, ...] = ()
+
+    @property
+    def loosens(self) -> bool:
+        return self.relaxed is not None or bool(self.dropped)
+
+
+def _overlap(a: Limit, b: Limit) -> bool:
+    return a.bore_min < b.bore_max - BORE_TOLERANCE and b.bore_min < a.bore_max - BORE_TOLERANCE
+
+
+def limit_overrides(params: Parameters) -> tuple[Override, ...]:
+    """The workbook's Limits rows that replace shipped rows of ``Project.limit_set``."""
+    p = params.project
+    shipped = limits_in_set(shipped_limits(), p.limit_set)
+    user = params.limits
+    out: list[Override] = []
+    seen: set[tuple[str, str, str, str, str]] = set()
+    for row in user:
+        key = limit_key(row)
+        replaced = tuple(s for s in shipped if limit_key(s) == key)
+        if not replaced:
+            continue
+        looser = [s for s in replaced if _overlap(s, row) and s.limit < row.limit]
+        relaxed = min(looser, key=lambda s: s.limit, default=None)
+        dropped: tuple[Limit, ...] = ()
+        if key not in seen:  # the key's first row carries what the key's rows drop
+            seen.add(key)
+            same = [u for u in user if limit_key(u) == key]
+            here = [s for s in replaced if p.bore_size > 0 and applies(s, *_case(params))]
+            if here and not any(applies(u, *_case(params)) for u in same):
+                dropped = tuple(here)
+        out.append(Override(row, replaced, relaxed, dropped))
+    return tuple(out)
+
+
+def _case(params: Parameters) -> tuple[str, str, float]:
+    p = params.project
+    return p.stack_type, p.preventer, p.bore_size
+
+
+def _shipped_text(limit: Limit) -> str:
+    return (
+        f"{limit.standard} ({limit.edition}), {describe_scope(limit)}, "
+        f"{limit.quantity.replace('_', ' ')} {limit.limit:g} s"
+    )
+
+
+def override_text(o: Override) -> str:
+    """One sentence on what the row replaces, with the shipped values (page 1, terminal)."""
+    shipped = "; ".join(_shipped_text(s) for s in o.replaced)
+    text = (
+        f"the workbook's row ({o.row.cell or 'Limits sheet'}: {o.row.limit:g} s, "
+        f"{describe_scope(o.row)}) replaces the shipped limit {shipped} ({SHIPPED_LIMITS_FILE})"
+    )
+    if o.relaxed is not None:
+        text += (
+            f"; it LOOSENS the shipped {o.relaxed.limit:g} s to {o.row.limit:g} s on the "
+            f"authority of its source: {o.row.source!r}"
+        )
+    if o.dropped:
+        text += (
+            "; no row of the workbook for this key covers this BOP's bore, so the shipped "
+            + ", ".join(f"{s.limit:g} s" for s in o.dropped)
+            + " no longer applies to it"
+        )
+    return text
+
+
+def override_issues(params: Parameters) -> list[Issue]:
+    """A warning at each replacing row's limit cell (naming the shipped row and value),
+    and an error where a row loosens a shipped limit without a source naming a document
+    (Limits sheet, source column): a looser limit needs the document that allows it."""
+    issues: list[Issue] = []
+    for o in limit_overrides(params):
+        sheet, _, cell = o.row.cell.partition("!")
+        where = (sheet or "Limits", cell or None, "limit")
+        if o.loosens and not names_a_document(o.row.source):
+            shipped = o.relaxed.limit if o.relaxed is not None else o.dropped[0].limit
+            message = (
+                f"limit {o.row.limit:g} s replaces the shipped {shipped:g} s of "
+                f"{_shipped_text(o.relaxed or o.dropped[0])} and is looser than it"
+                + (" for this BOP (no row of the key covers its bore)" if o.dropped else "")
+                + ": a limit looser than the shipped one needs its source, the document "
+                f"that sets it, in the source column ({o.row.source_cell or 'Limits sheet'}); "
+                "otherwise delete the row, which leaves the shipped limit"
+            )
+            issues.append(Issue("error", message, *where))
+        else:
+            issues.append(Issue("warning", override_text(o), *where))
+    return issues
 
 
 def governing_limits(params: Parameters) -> tuple[list[Limit], Limit | None]:

@@ -49,6 +49,8 @@ class BuildResult:
     # the stack's accumulator sizing by every method
     limit_set: str = "all"
     limit_set_reason: str = ""
+    # a sentence per workbook Limits row that replaces shipped rows (compliance.limits)
+    limit_overrides: tuple[str, ...] = ()
     regulatory: RegulatoryQuantities | None = None
     sizing: AccumulatorSizing | None = None
     uncertainty: UncertaintyResult | None = None  # the Uncertainty sheet's study (issue 15)

@@ -164,8 +164,20 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
         ),
         Condition("Pipe", pipe, pipe_css),
         Condition("Well pressure", f"{fmt_pressure(well.well_pressure)} at the ram{well_src}"),
-        Condition("Limit set", build.limit_set),
+        Condition(
+            "Limit set",
+            build.limit_set
+            + (
+                ", with shipped rows replaced by the workbook's Limits sheet (below): not "
+                "the set as shipped"
+                if build.limit_overrides
+                else ""
+            ),
+            "fail" if build.limit_overrides else "",
+        ),
     ]
+    # a workbook row that replaces a shipped limit changes what the verdict holds under
+    rows += [Condition("Limit override", o, "fail") for o in build.limit_overrides]
     return tuple(rows)
 
 

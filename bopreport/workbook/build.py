@@ -100,11 +100,13 @@ def _circuit(piping: TableValues, components: TableValues) -> P.Circuit:
     return P.Circuit(*(P.Line(n, tuple(segs[n]), tuple(comps[n])) for n in P.LINE_NAMES))
 
 
-def _limit(row: dict[str, Any]) -> P.Limit:
+def _limit(row: dict[str, Any], refs: dict[str, str]) -> P.Limit:
     kwargs = fields_from(P.Limit, row)
     if kwargs["bore_max"] is None:
         kwargs["bore_max"] = math.inf
     kwargs["source"] = row["source"] or "workbook Limits sheet"
+    kwargs["cell"] = f"Limits!{refs['limit']}" if refs.get("limit") else ""
+    kwargs["source_cell"] = f"Limits!{refs['source']}" if refs.get("source") else ""
     return P.Limit(**kwargs)
 
 
@@ -120,7 +122,10 @@ def build(params: dict[str, ParameterValues], tables: dict[str, TableValues]) ->
         _well(v["Well"]),
         _drill_pipe(v["DrillPipe"]),
         _circuit(tables["Piping"], tables["Components"]),
-        tuple(_limit(row) for row in tables["Limits"].rows),
+        tuple(
+            _limit(row, refs)
+            for row, refs in zip(tables["Limits"].rows, tables["Limits"].cells, strict=True)
+        ),
         P.SolverSettings(**fields_from(P.SolverSettings, v["Solver"])),
         tuple(d for res in params.values() for d in res.defaults),
         tuple(

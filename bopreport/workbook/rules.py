@@ -15,10 +15,12 @@ from collections.abc import Callable
 from typing import Any
 
 from bopreport import parameters as P
-from bopreport.constants import P_ATM, PSI, G
+from bopreport.constants import INCH, LB_PER_FT, P_ATM, PSI, G
 from bopreport.errors import Issue
+from bopreport.hydraulics.shear import peak_shear_force
 from bopreport.workbook import oem
 from bopreport.workbook import schema as S
+from bopreport.workbook.build import fields_from
 from bopreport.workbook.cells import in_unit
 from bopreport.workbook.context import Context
 from bopreport.workbook.heads import (
@@ -318,6 +320,123 @@ def contact_before_rams_meet(c: Context) -> list[Issue]:
     )
 
 
+# Minimum tensile over minimum yield of API 5DP / 5CT steels: 1.07 (S-135) to 1.5 (H-40).
+# Twice the yield is no steel grade: one of the two is in the wrong unit (135 MPa yield
+# beside 145 ksi tensile, a factor 6.9).
+TENSILE_OVER_YIELD_MAX = 2.0
+
+
+def tensile_not_below_yield(c: Context) -> list[Issue]:
+    """Steel's ultimate strength is never below its yield (API 5DP S-135: 135 / 145 ksi)
+    nor above twice it: a pair outside is a slip (145 MPa for 145 ksi) that would cut the
+    distortion-energy shear force by the same factor."""
+    tensile, yield_ = ("DrillPipe", "tensile_strength"), ("DrillPipe", "yield_strength")
+    if not _pipe(c):
+        return []
+    why = "the ultimate strength of steel is never below its yield (API 5DP S-135: 135 / 145 ksi)"
+    below = _ordered(c, "error", tensile, operator.ge, yield_, "must be at least", why)
+    if below:
+        return below
+    ut, sy = c.get(*tensile), c.get(*yield_)
+    if ut is None or not sy or ut <= TENSILE_OVER_YIELD_MAX * sy:
+        return []
+    return c.error(
+        *tensile,
+        f"{c.named(*tensile)} is {ut / sy:.2g} times {c.other(*yield_)}: API 5DP and 5CT "
+        f"steels have a tensile strength 1.07 (S-135) to 1.5 (H-40) times their yield, never "
+        f"{TENSILE_OVER_YIELD_MAX:g} times; one of the two is in the wrong unit",
+    )
+
+
+# API 5DP plain-end weight: w_pe = 10.68 (D - t) t [lb/ft; D, t in in], steel at
+# 490 lb/ft^3 (490 pi / 144 = 10.69). A drill pipe's nominal weight includes its upsets
+# (1.06 x plain end for 2-3/8 in 6.65 ppf to 1.14 x for 6-5/8 in 25.2 ppf), an adjusted
+# weight also the tool joint (up to about 1.25 x); a casing's nominal weight is its
+# threaded-and-coupled weight (a few % over plain end). Outside 0.95 .. 1.35 the pair is
+# unusual (a warning); outside 0.75 .. 2 the two entries cannot describe one pipe (an
+# error: the wall, from OD and ID, sets the distortion-energy shear force).
+PLAIN_END_FACTOR = 10.68  # [lb/ft per in^2] API 5DP
+WEIGHT_RATIO_USUAL = (0.95, 1.35)
+WEIGHT_RATIO_VALID = (0.75, 2.0)
+
+
+def plain_end_weight(od: float, id_: float) -> float:
+    """API 5DP plain-end weight [kg/m] of a tube of outer and inner diameter [m]."""
+    d, t = od / INCH, (od - id_) / 2.0 / INCH
+    return PLAIN_END_FACTOR * (d - t) * t * LB_PER_FT
+
+
+def wall_against_nominal_weight(c: Context) -> list[Issue]:
+    """The tube's wall (from OD and ID) against its nominal weight (see the constants)."""
+    pipe = c.values("DrillPipe")
+    od, id_, w = (pipe.get(k) for k in ("outer_diameter", "inner_diameter", "nominal_weight"))
+    if not _pipe(c) or not (od and w) or id_ is None or not 0.0 <= id_ < od:
+        return []
+    w_pe = plain_end_weight(od, id_)
+    ratio = w / w_pe
+    lo, hi = WEIGHT_RATIO_USUAL
+    if lo <= ratio <= hi:
+        return []
+    bad = not WEIGHT_RATIO_VALID[0] <= ratio <= WEIGHT_RATIO_VALID[1]
+    wall = (od - id_) / 2.0
+    message = (
+        f"the wall of {c.show('DrillPipe', 'outer_diameter')} OD x "
+        f"{c.show('DrillPipe', 'inner_diameter')} ID ({wall / INCH:.3f} in) weighs "
+        f"{w_pe / LB_PER_FT:.2f} lb/ft plain end (API 5DP: 10.68 (D - t) t), against "
+        f"{c.other('DrillPipe', 'nominal_weight')}, {ratio:.3g} times it; a nominal weight "
+        f"includes the upsets (and an adjusted weight the tool joint), {lo:g} to {hi:g} "
+        "times the plain-end weight"
+        + (
+            ": the two cannot describe one pipe; correct the inner diameter (the wall sets "
+            "the shear force) or the weight"
+            if bad
+            else ": check the inner diameter and the weight"
+        )
+    )
+    return [c.issue("error" if bad else "warning", "DrillPipe", "inner_diameter", message)]
+
+
+# Below this fraction of the pipe's own von Mises shear yield, sigma_y A / sqrt(3), a
+# given or OEM shear force is taken for a slip of a unit or a constant: the OEM figures
+# and shear tests lie near or above it (EB 702 D, 5-1/2 in 21.9 ppf S-135: 0.18 w sigma_y
+# = 532 kip against 449 kip), and a force far below it makes a ram shear too easily.
+SHEAR_FORCE_FLOOR = 0.5
+
+
+def shear_force_against_section(c: Context) -> list[Issue]:
+    """A warning when the shear method's force is below half the pipe's shear yield."""
+    pipe = c.values("DrillPipe")
+    method = pipe.get("shear_method")
+    od, id_, sy = (pipe.get(k) for k in ("outer_diameter", "inner_diameter", "yield_strength"))
+    if not _pipe(c) or method in (None, "distortion_energy", "tau_a") or not (od and sy):
+        return []
+    if id_ is None or not 0.0 <= id_ < od:
+        return []
+    d, tail = c.get("Cylinder", "piston_diameter"), c.get("Cylinder", "tail_rod_diameter")
+    close_area = math.pi / 4.0 * ((d or 0.0) ** 2 - (tail or 0.0) ** 2)
+    try:
+        kwargs = fields_from(P.DrillPipe, pipe)
+        kwargs.update(present=True, nominal_weight=pipe.get("nominal_weight") or 0.0)
+        force = peak_shear_force(P.DrillPipe(**kwargs), close_area)
+    except (ValueError, TypeError):
+        return []  # a missing constant is reported by required_when
+    area = math.pi / 4.0 * (od * od - id_ * id_)
+    floor = sy * area / math.sqrt(3.0)
+    if force >= SHEAR_FORCE_FLOOR * floor:
+        return []
+    key = "shear_force" if method == "given" else "shear_method"
+    return c.warning(
+        "DrillPipe",
+        key,
+        f"the peak shear force by shear_method {method}, {force / 1e3:.4g} kN, is "
+        f"{force / floor:.2g} times the pipe's own von Mises shear yield sigma_y A / sqrt(3) "
+        f"= {floor / 1e3:.4g} kN (yield {c.show('DrillPipe', 'yield_strength')}, section "
+        f"{area / INCH**2:.3g} in^2): a force below half of it shears the pipe too easily; "
+        "check the units"
+        + (" of shear_force" if method == "given" else ", the OEM constants and the weight"),
+    )
+
+
 SHEAR_RAMS = ("shear", "blind_shear")
 
 
@@ -472,6 +591,9 @@ RULES: tuple[Rule, ...] = (
     sever_after_rise,
     contact_before_rams_meet,
     shear_ram_without_pipe,
+    tensile_not_below_yield,
+    wall_against_nominal_weight,
+    shear_force_against_section,
     close_and_open_piped,
     rise_within_length,
     chamber_pressures_physical,

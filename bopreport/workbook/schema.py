@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import get_args
 
 from bopreport import parameters as P
-from bopreport.constants import INCH, PSI, US_GAL
+from bopreport.constants import INCH, LB_PER_FT, PSI, US_GAL
 from bopreport.units import SI_DISPLAY, is_unit_of, quantity_text
 
 REQUIRED = object()  # sentinel: no default, the value must be given
@@ -861,6 +861,8 @@ DRILL_PIPE = ParameterSheet(
             "in",
             default=None,
             valid=(0.0, None),
+            # API 5DP tube bodies: 1.815 in (2-3/8 in 6.65 ppf) to 5.965 in (6-5/8 in 25.2)
+            usual=(1.0 * INCH, 6.2 * INCH),
             required_when=PIPE,
         ),
         Key(
@@ -872,6 +874,9 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
+            # API 5DP 2-3/8 in 4.85 ppf to 6-5/8 in 27.7 ppf; heavy-weight pipe and casing
+            # to about 70 ppf
+            usual=(4.0 * LB_PER_FT, 80.0 * LB_PER_FT),
             required_when=when(present=True, shear_method=("oem_nominal_weight", "cameron_eb702d")),
         ),
         Key("grade", "str", "Steel grade (E-75, X-95, G-105, S-135 ...).", default=""),
@@ -897,6 +902,9 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
+            # API 5CT H-40 60 ksi, API 5DP E-75 100 ksi to V-150 160 ksi, 165 ksi grades
+            usual=(60e3 * PSI, 180e3 * PSI),
+            source="API 5DP grade",
         ),
         Key(
             "shear_method",
@@ -915,6 +923,9 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
+            # sigma A / sqrt(3): 2-3/8 in E-75 tubing about 330 kN, 5-1/2 in S-135 2,200 kN,
+            # heavy casing above 10,000 kN
+            usual=(100e3, 15e6),
             required_when=when(present=True, shear_method="given"),
         ),
         Key(
@@ -923,6 +934,7 @@ DRILL_PIPE = ParameterSheet(
             "Shear strength over yield strength for tau_a (von Mises: 0.577).",
             default=1.0 / math.sqrt(3.0),
             valid=(0.3, 1.0),
+            usual=(0.5, 0.8),  # Tresca 0.5, von Mises 0.577; shear tests to about 0.8
         ),
         Key(
             "oem_c1",
@@ -960,6 +972,7 @@ DRILL_PIPE = ParameterSheet(
             "mm",
             default=0.0,
             valid=(0.0, None),
+            usual=(0.0, 0.1),  # a blade's lead is millimetres to centimetres
         ),
         # issue 13: Cameron EB 702 D (shear_method cameron_eb702d): C3 by ram type and grade
         Key(

@@ -1,0 +1,190 @@
+"""No false answer from what the user enters: each test reproduces an entry that used to
+give a PASS (or a silent answer) and checks that it is now refused at its cell, or named
+on the terminal and on page 1. Expected values are argued in each test."""
+
+from __future__ import annotations
+
+import re
+import typing
+from pathlib import Path
+
+from bopreport import parameters as P
+from bopreport.compliance.limits import LIMIT_SETS, names_a_document
+from bopreport.pipeline import check_workbook
+from bopreport.workbook import schema as S
+from tests.conftest import make_edited
+
+# ------------------------------------------------------------------ 1 Limits overrides
+
+_LIMIT_COLUMNS = ("standard", "edition", "clause", "stack_type", "preventer")
+_LIMIT_COLUMNS += ("bore_min", "bore_max", "quantity", "limit", "source")
+
+
+def _limits_row(*rows: tuple) -> typing.Callable:
+    """Rows written under the thesis template's Limits header (A..J as in _LIMIT_COLUMNS)."""
+
+    def fn(wb) -> None:
+        ws = wb["Limits"]
+        header = [str(c.value or "").split(" [")[0] for c in ws[1]]
+        assert tuple(header[: len(_LIMIT_COLUMNS)]) == _LIMIT_COLUMNS, header
+        for r, row in enumerate(rows, start=2):
+            for col, value in enumerate(row, start=1):
+                ws.cell(r, col).value = value
+
+    return fn
+
+
+# The thesis case is a subsea 18-3/4 in ram checked against every set: NORSOK D-001
+# Rev. 3 ships 30 s for any stack's ram (docs/standards.md). A row of the same key
+# replaces it (compliance.limits.merge_limits); 1e9 s is the issue's "relaxes anything".
+NORSOK_RAM = ("NORSOK D-001", "Rev. 3, Dec 2012", "", "any", "ram", None, None, "response_time")
+
+
+def test_a_looser_limit_without_a_document_is_an_error_at_its_cell(tmp_path: Path) -> None:
+    path = make_edited(tmp_path, fn=_limits_row((*NORSOK_RAM, 1e9, None)))
+    loaded = check_workbook(path)
+    errors = loaded.errors
+    assert len(errors) == 1, errors
+    err = errors[0]
+    assert (err.sheet, err.cell) == ("Limits", "I2")  # the limit cell of the row
+    assert "30 s" in err.message and "Limits!J2" in err.message  # shipped value, source cell
+    assert loaded.parameters is None  # so build and validate exit 2
+
+
+def test_a_placeholder_source_is_no_document(tmp_path: Path) -> None:
+    path = make_edited(tmp_path, fn=_limits_row((*NORSOK_RAM, 45.0, "n/a")))
+    assert [(e.sheet, e.cell) for e in check_workbook(path).errors] == [("Limits", "I2")]
+    assert not names_a_document("") and not names_a_document("tbd")
+    assert names_a_document("Operator's well control manual WCM-03 rev 4, section 5.2")
+
+
+def test_a_looser_limit_with_its_document_is_named_with_the_shipped_value(
+    tmp_path: Path,
+) -> None:
+    doc = "Company waiver WC-2026-01"
+    path = make_edited(tmp_path, fn=_limits_row((*NORSOK_RAM, 45.0, doc)))
+    loaded = check_workbook(path)
+    assert not loaded.errors
+    named = [w for w in loaded.warnings if w.sheet == "Limits"]
+    assert len(named) == 1 and named[0].cell == "I2"
+    assert "30 s" in named[0].message and "LOOSENS" in named[0].message
+    assert doc in named[0].message
+
+
+def test_a_stricter_replacement_is_a_warning_not_an_error(tmp_path: Path) -> None:
+    # 25 s is stricter than the shipped 30 s: no document is needed, but it is named
+    path = make_edited(tmp_path, fn=_limits_row((*NORSOK_RAM, 25.0, None)))
+    loaded = check_workbook(path)
+    assert not loaded.errors
+    named = [w for w in loaded.warnings if (w.sheet, w.cell) == ("Limits", "I2")]
+    assert len(named) == 1 and "30 s" in named[0].message and "LOOSENS" not in named[0].message
+
+
+def test_a_row_that_moves_the_band_off_this_bore_loosens_it(tmp_path: Path) -> None:
+    # the same key restricted to bores from 20 in: the shipped 30 s no longer applies to
+    # the 18-3/4 in thesis ram, which is a relaxation as much as a longer time
+    row = (*NORSOK_RAM[:5], 20.0, None, "response_time", 30.0, None)
+    err = check_workbook(make_edited(tmp_path, fn=_limits_row(row))).errors
+    assert [(e.sheet, e.cell) for e in err] == [("Limits", "I2")]
+    assert "covers its bore" in err[0].message
+
+
+def test_a_new_key_replaces_nothing_and_is_silent(tmp_path: Path) -> None:
+    # a company limit of its own adds a check (the strictest governs); nothing is replaced
+    row = ("ACME well control standard", "Rev. 1", "", "any", "ram", None, None)
+    loaded = check_workbook(make_edited(tmp_path, fn=_limits_row((*row, "response_time", 1e9))))
+    assert not loaded.errors and not [w for w in loaded.warnings if w.sheet == "Limits"]
+
+
+def test_limit_sets_are_one_record_each() -> None:
+    # the Literal, the schema's choices and limit_sets.csv name the same sets
+    assert set(typing.get_args(P.LimitSet)) == set(LIMIT_SETS)
+    key = S.parameter_sheet("Project").key("limit_set")
+    assert set(key.choices) == set(LIMIT_SETS)
+    for name in LIMIT_SETS:
+        assert name in key.description, name
+
+
+# ------------------------------------------------------------------ 2 unit slips in shear
+# The thesis pipe: 5-1/2 in x 4.778 in S-135, yield 135 ksi, tensile 145 ksi (API 5DP).
+
+
+def _pipe_issues(tmp_path: Path, **keys) -> list:
+    loaded = check_workbook(make_edited(tmp_path, {"DrillPipe": keys}))
+    return [i for i in loaded.issues if i.sheet == "DrillPipe"]
+
+
+def test_tensile_in_mpa_for_ksi_is_an_error_at_its_cell(tmp_path: Path) -> None:
+    # 145 MPa = 21.0 ksi, below the 135 ksi yield: no steel; the distortion-energy force
+    # would fall by 145 / 21.0 = 6.9
+    found = _pipe_issues(tmp_path, tensile_strength=(145, "MPa"))
+    errors = [i for i in found if i.severity == "error"]
+    assert [(e.cell, e.key) for e in errors] == [("B8", "tensile_strength")]
+    assert "yield_strength" in errors[0].message and "DrillPipe!B7" in errors[0].message
+
+
+def test_yield_in_mpa_beside_tensile_in_ksi_is_an_error(tmp_path: Path) -> None:
+    # 135 MPa = 19.6 ksi against 145 ksi tensile: a ratio of 7.4, where API 5DP / 5CT
+    # steels lie between 1.07 (S-135: 145/135) and 1.5 (H-40: 60/40)
+    found = _pipe_issues(tmp_path, yield_strength=(135, "MPa"))
+    errors = [i for i in found if i.severity == "error"]
+    assert len(errors) == 1 and errors[0].key == "tensile_strength"
+    assert f"{145e3 / (135e6 / 6.894757e6 * 1e3):.2g} times" in errors[0].message
+
+
+def test_a_given_shear_force_in_newton_for_kilonewton_is_refused(tmp_path: Path) -> None:
+    # 2180 N is a thousandth of the pipe's sigma A / sqrt(3) = 145 ksi x 5.828 in^2 /
+    # sqrt(3) = 488 kip = 2170 kN; 2180 kN lies in the usual band, so the slip rule names it
+    found = _pipe_issues(tmp_path, shear_method="given", shear_force=(2180, "N"))
+    errors = [i for i in found if i.severity == "error"]
+    assert [e.key for e in errors] == ["shear_force"] and "2180 kN" in errors[0].message
+    assert not [i for i in _pipe_issues(tmp_path, shear_method="given", shear_force=(2180, "kN"))]
+
+
+def test_a_given_force_below_half_the_shear_yield_is_named(tmp_path: Path) -> None:
+    # 750 kN is in the usual band (a small tubing's force) but 0.37 of this pipe's shear yield
+    # sigma_y A / sqrt(3) = 135 ksi x 5.828 in^2 / sqrt(3) = 454 kip = 2020 kN
+    found = _pipe_issues(tmp_path, shear_method="given", shear_force=(750, "kN"))
+    warned = [i for i in found if i.key == "shear_force" and i.severity == "warning"]
+    assert len(warned) == 1 and "von Mises" in warned[0].message
+    area = 3.141592653589793 / 4 * (5.5**2 - 4.778**2)  # [in^2]
+    yield_force = 135e3 * area / 3**0.5 * 4.4482216152605 / 1e3  # [kN]
+    shown = re.search(r"sqrt\(3\) = ([0-9.]+) kN", warned[0].message)
+    assert shown is not None and abs(float(shown.group(1)) / yield_force - 1) < 1e-3
+
+
+# ------------------------------------------------------------------ 3 wall against weight
+
+
+def _plain_end_lb_ft(od_in: float, id_in: float) -> float:
+    """Steel at 490 lb/ft^3 over the annulus: pi (D - t) t [in^2] / 144 [in^2/ft^2]."""
+    t = (od_in - id_in) / 2.0
+    return 490.0 * 3.141592653589793 * (od_in - t) * t / 144.0
+
+
+def test_plain_end_weight_is_api_5dp() -> None:
+    from bopreport.workbook.rules import plain_end_weight
+
+    # API 5DP's 10.68 against 490 pi / 144 = 10.690: within 0.1 %
+    computed = plain_end_weight(5.5 * 0.0254, 4.778 * 0.0254) / (0.45359237 / 0.3048)
+    assert abs(computed / _plain_end_lb_ft(5.5, 4.778) - 1.0) < 1e-3
+    # the thesis pipe: 21.9 ppf nominal over 19.8 lb/ft plain end, 1.105: the upsets
+    assert 1.05 < 21.9 / _plain_end_lb_ft(5.5, 4.778) < 1.15
+
+
+def test_a_wall_that_cannot_carry_the_nominal_weight_is_an_error(tmp_path: Path) -> None:
+    # OD 5.5 in, ID 5.49 in: a 0.005 in wall of 0.29 lb/ft, 75 times less than 21.9 ppf
+    found = _pipe_issues(tmp_path, inner_diameter=(5.49, "in"))
+    errors = [i for i in found if i.severity == "error"]
+    assert [(e.cell, e.key) for e in errors] == [("B4", "inner_diameter")]
+    ratio = 21.9 / _plain_end_lb_ft(5.5, 5.49)
+    assert f"{ratio:.3g} times" in errors[0].message
+    assert "upsets" in errors[0].message and "DrillPipe!B5" in errors[0].message
+
+
+def test_a_slightly_thin_wall_is_a_warning(tmp_path: Path) -> None:
+    # ID 4.95 in: t = 0.275 in, 15.1 lb/ft plain end, 21.9 / 15.1 = 1.45 (above 1.35, the
+    # heaviest upset and tool joint): a warning, not a refusal
+    found = _pipe_issues(tmp_path, inner_diameter=(4.95, "in"))
+    assert [(i.severity, i.key) for i in found] == [("warning", "inner_diameter")]
+    assert 1.35 < 21.9 / _plain_end_lb_ft(5.5, 4.95) < 2.0
