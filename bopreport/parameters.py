@@ -541,6 +541,8 @@ class CalibrationSpec:
     trace_points: int = 20
     starts: int = 1
     calibrated: str = ""  # Study.calibration: what bopreport calibrate wrote, or ""
+    fit_record: str = ""  # Study.calibration_fit: each fitted value +/- its standard error
+    not_fitted: tuple[str, ...] = ()  # Study.calibration_not_fitted: rows left as entered
 
 
 @dataclass(frozen=True)

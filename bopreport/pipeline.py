@@ -317,8 +317,9 @@ def write_calibration(loaded: LoadedWorkbook, fit: CalibrationResult, out_dir: s
     beside it (so the copy builds where it is) and calibration.json, as one set
     (OutputSet); the copy must validate, else nothing is written (exit 3). The input file
     itself is never opened for writing."""
-    values = [(p.parameter, p.value, p.standard_error) for p in fit.parameters]
-    xlsx = calibrated_workbook(loaded.data, loaded.path, values, fit.fitted_to)
+    values = [(p.parameter, p.value, p.standard_error) for p in fit.parameters if p.fitted]
+    left = [p.parameter for p in fit.parameters if not p.fitted]
+    xlsx = calibrated_workbook(loaded.data, loaded.path, values, fit.fitted_to, left)
     assert loaded.parameters is not None and loaded.parameters.acceptance is not None
     runs = loaded.parameters.acceptance.runs
     source = {"input_file": loaded.path.name, "input_sha256": loaded.sha256}

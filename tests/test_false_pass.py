@@ -188,3 +188,106 @@ def test_a_slightly_thin_wall_is_a_warning(tmp_path: Path) -> None:
     found = _pipe_issues(tmp_path, inner_diameter=(4.95, "in"))
     assert [(i.severity, i.key) for i in found] == [("warning", "inner_diameter")]
     assert 1.35 < 21.9 / _plain_end_lb_ft(5.5, 4.95) < 2.0
+
+
+# ------------------------------------------------------------------ 4 calibration
+
+
+def _fat_runs(traced: bool = False) -> list[dict]:
+    from tests import synthetic_fat as sf
+
+    runs = [r for r in sf.read_runs() if r["role"] == "fit"]
+    for r in runs:
+        if not traced:
+            r["trace_file"] = ""
+    return runs
+
+
+def _fat_workbook(folder: Path, runs: list[dict], calibration: list[tuple]) -> Path:
+    from tests import synthetic_fat as sf
+
+    def edit(wb) -> None:
+        sf.add_sheets(wb, runs, calibration)
+        sf.set_study(wb, sf.fit_settings(starts=1))
+        wb.remove(wb["Uncertainty"])
+
+    return sf.base_workbook(folder, "fat.xlsx", fn=edit)
+
+
+def test_more_parameters_than_measured_values_is_refused_before_any_run(
+    tmp_path: Path, run_cli, monkeypatch
+) -> None:
+    from bopreport.studies import calibration as cal
+
+    # one run with its closing and seal time: 2 measured values, 3 parameters
+    run = next(r for r in _fat_runs() if r["reference"] == "SYN-2500")
+    rows = [
+        ("Friction.coulomb_force", 1, 60, 5, "kN"),
+        ("Components.loss_factor", 0.5, 4, 1, "-"),
+        ("Supply.spm_opening_time", 0.1, 2, 0.5, "s"),
+    ]
+    path = _fat_workbook(tmp_path, [run], rows)
+
+    def no_run(*args, **kwargs):
+        raise AssertionError("simulated although the fit was refused")
+
+    monkeypatch.setattr(cal, "simulate_run", no_run)
+    out = run_cli("calibrate", path, "-o", tmp_path / "out", "--quiet")
+    assert out.returncode == 2, out.stderr
+    assert "3 parameters to fit from 2 measured value(s)" in out.stderr
+    assert "Calibration!A4" in out.stderr  # the third row (A2, A3 are the two it may fit)
+    assert not (tmp_path / "out" / "fat").exists()
+
+
+def test_a_zero_jacobian_column_is_named_not_informed() -> None:
+    import numpy as np
+
+    from bopreport.parameters import FitParameter
+    from bopreport.studies import calibration as cal
+
+    # column 2 is exactly zero (a tensile strength on empty-bore runs), column 3 is 1e-3
+    # sigma over its bounds: neither moves the measured values by one uncertainty
+    jac = np.array([[3.0, 0.0, 1e-3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]])
+    assert cal.uninformed(jac).tolist() == [False, True, True]
+    fit = [FitParameter("A.a", 0, 1, 0.5), FitParameter("B.b", 0, 1, 0.5)]
+    both = np.array([[1.0, 2.0], [2.0, 4.0]])  # b moves the values as 2 x a does
+    assert cal.null_combinations(fit, both) == ["A.a and B.b"]
+
+
+def test_a_parameter_the_runs_do_not_inform_is_left_at_the_workbook_value(tmp_path: Path) -> None:
+    """Empty-bore runs cannot inform a tensile strength (scenario 1 has no pipe): the fit
+    must not write it, and a build of the copy says on page 1 what was fitted."""
+    import openpyxl
+
+    from bopreport import pipeline
+    from bopreport.constants import PSI
+    from bopreport.report import summary
+
+    rows = [
+        ("Friction.coulomb_force", 1, 60, 5, "kN"),
+        ("DrillPipe.tensile_strength", 100, 150, 120, "ksi"),
+        ("Components.loss_factor", 0.5, 4, 1, "-"),
+    ]
+    path = _fat_workbook(tmp_path, _fat_runs(), rows)
+    loaded, fit = pipeline.calibrate(path)
+    by_name = {p.parameter: p for p in fit.parameters}
+    tensile = by_name["DrillPipe.tensile_strength"]
+    assert tensile.fitted is False and tensile.standard_error is None
+    assert abs(tensile.value / (145e3 * PSI) - 1) < 1e-12  # the workbook's 145 ksi, not 120
+    friction = by_name["Friction.coulomb_force"]
+    assert friction.fitted and friction.standard_error is not None
+    named = [w for w in fit.warnings if "DrillPipe.tensile_strength" in w]
+    assert named and "not informed" in named[0] and "Calibration!A3" in named[0]
+
+    out = pipeline.write_calibration(loaded, fit, tmp_path / "out")
+    copy = out / "calibrated.xlsx"
+    ws = openpyxl.load_workbook(copy)["DrillPipe"]
+    row = next(r for r in ws.iter_rows() if r[0].value == "tensile_strength")
+    assert (row[1].value, row[2].value) == (145, "ksi")  # as entered, not fitted
+
+    params = pipeline.check_workbook(copy).parameters
+    assert params is not None
+    text = summary._calibration(params)
+    assert "fitted to SYN-1000, SYN-1500, SYN-2500" in text
+    assert "Friction.coulomb_force = " in text and "+/-" in text
+    assert "not fitted" in text and "DrillPipe.tensile_strength" in text

@@ -53,6 +53,8 @@ def calibrate(file: Path, output: Path, quiet: bool) -> None:
         se = "no standard error" if p.standard_error is None else f"+/- {p.standard_error:.4g}"
         bound = " (at its bound)" if p.at_bound else ""
         unit = "" if p.si_unit in ("", "-") else f" {p.si_unit}"
+        if not p.fitted:
+            se, bound = "NOT FITTED: the runs do not inform it, left at the workbook value", ""
         click.echo(f"  {p.parameter} = {p.value:.6g}{unit} {se}{bound}")
     for r in fit.runs:
         pred = "-" if r.predicted_closing_time is None else f"{r.predicted_closing_time:.3f} s"

@@ -123,6 +123,9 @@ class FittedParameter:
     initial: float
     unit: str  # the Calibration row's unit, for display
     si_unit: str
+    # False: the runs do not inform it (its Jacobian column is ~0); ``value`` is then the
+    # workbook's, and calibrated.xlsx leaves it as entered
+    fitted: bool = True
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -134,6 +137,7 @@ class FittedParameter:
             "high_si": self.high,
             "initial_si": self.initial,
             "si_unit": self.si_unit,
+            "fitted": self.fitted,
         }
 
 

@@ -178,7 +178,28 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
     ]
     # a workbook row that replaces a shipped limit changes what the verdict holds under
     rows += [Condition("Limit override", o, "fail") for o in build.limit_overrides]
+    calibration = _calibration(p)
+    if calibration:
+        rows.append(Condition("Calibration", calibration))
     return tuple(rows)
+
+
+def _calibration(p: Parameters) -> str:
+    """What bopreport calibrate fitted in this workbook, to which runs, with the standard
+    errors (the Study sheet's record), and the rows it left as entered."""
+    spec = p.acceptance.calibration if p.acceptance is not None else None
+    if spec is None or not spec.calibrated:
+        return ""
+    fitted = spec.fit_record or (
+        "the Calibration rows' values (their standard errors are not recorded on the Study "
+        "sheet: calibrate again to record them)"
+    )
+    text = f"{spec.calibrated}: {fitted}"
+    if spec.not_fitted:
+        text += "; not fitted, the runs do not inform them (left as entered): " + ", ".join(
+            spec.not_fitted
+        )
+    return text
 
 
 def _governing(checks: list[Check]) -> tuple[str, str, str]:

@@ -144,6 +144,8 @@ def measurements_result(params: Parameters, runs: tuple[RunComparison, ...]) -> 
     spec = test.calibration
     named = tuple(p.parameter for p in spec.parameters) if spec else ()
     done = bool(spec and spec.calibrated)
+    if done and spec is not None:  # a row the runs did not inform was left as entered
+        named = tuple(n for n in named if n not in spec.not_fitted)
     return MeasurementsResult(
         runs=runs,
         calibrated=named if done else (),

@@ -19,8 +19,11 @@ hypercube of the bounds) and the lowest cost is kept.
 
 Uncertainty at the fit: covariance ``(J^T J)^-1 s^2`` with ``J`` the Jacobian of the
 weighted residuals in SI and ``s^2 = chi^2 / (m - n)``; the correlation matrix from it.
-A parameter the data do not determine is said so (:func:`identifiability`), and a
-measured time the model cannot reach inside the bounds is an error (exit 3), never a
+A parameter the data do not determine is said so (:func:`identifiability`); one they do
+not inform at all (:func:`uninformed`: its bound range moves the residuals by less than
+one standard uncertainty) is left at the workbook value, never written; more parameters
+than measured values are refused before any run (:func:`too_many_parameters`, exit 2);
+a measured time the model cannot reach inside the bounds is an error (exit 3), never a
 silent best guess.
 """
 
@@ -35,7 +38,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
-from bopreport.errors import SimulationError
+from bopreport.errors import InputError, Issue, SimulationError
 from bopreport.outcome import CalibrationResult, FittedParameter
 from bopreport.parameters import (
     AcceptanceTest,
@@ -64,6 +67,13 @@ AT_BOUND = 1e-3  # scaled distance from a bound counted as "at the bound"
 CORRELATED = 0.95  # |r| above which two parameters are not told apart
 UNREACHABLE = 3.0  # weighted residual (sigmas) of a time the fit could not reach
 RANK_TOL = 1e-8  # singular value / largest below which J is rank-deficient
+# A parameter whose whole bound range moves the weighted residuals (each one measured
+# value over its standard uncertainty) by less than one standard uncertainty in all is
+# not informed by the runs: its fitted value would be the optimiser's wandering (a
+# tensile strength fitted to empty-bore runs), so it is left at the workbook value.
+# The scaled Jacobian's column j is that change, linearised (z_j spans the bounds).
+NOT_INFORMED = 1.0  # [standard uncertainties]
+NULL_SHARE = 0.1  # |component| of a null vector from which a parameter is named in it
 METHOD = (
     "scipy.optimize.least_squares (trust-region reflective, bounded), parameters scaled "
     "to 0..1 over their bounds, forward-difference Jacobian"
@@ -231,6 +241,61 @@ def identifiability(
     return out
 
 
+def observations(spec: CalibrationSpec, runs: Sequence[MeasuredRun]) -> int:
+    """The number of weighted residuals the runs give (what :meth:`Problem._run_residuals`
+    returns for each run): its closing time, its seal time when measured, and
+    ``trace_points`` samples (at most the trace's own) of each traced channel."""
+    m = 0
+    for run in runs:
+        m += 1 + (run.seal_time is not None)
+        if run.trace is not None:
+            m += len(trace_samples(run.trace, spec.trace_points)) * len(run.trace.channels)
+    return m
+
+
+def too_many_parameters(spec: CalibrationSpec, runs: Sequence[MeasuredRun]) -> InputError | None:
+    """More parameters than measured values: no fit can determine them (exit 2 at the
+    Calibration sheet, before any simulation)."""
+    m, n = observations(spec, runs), len(spec.parameters)
+    if n <= m:
+        return None
+    first = spec.parameters[m].cell.partition("!")[2] or None
+    message = (
+        f"{n} parameters to fit from {m} measured value(s) (closing and seal times and "
+        f"trace samples of {len(runs)} run(s)): more parameters than measured values cannot "
+        f"be determined; fit at most {m} (the rows from here on are too many), or measure "
+        "more runs, seal times or a trace"
+    )
+    return InputError(
+        f"calibration: {message}",
+        [Issue("error", message, "Calibration", first, "parameter")],
+    )
+
+
+def uninformed(jac: np.ndarray) -> np.ndarray:
+    """Mask of the parameters the runs do not inform: scaled Jacobian columns (change of
+    the weighted residuals over each bound range) of norm below :data:`NOT_INFORMED`,
+    or below :data:`RANK_TOL` of the largest."""
+    norms = np.linalg.norm(jac, axis=0)
+    top = float(norms.max()) if norms.size else 0.0
+    return norms < max(NOT_INFORMED, RANK_TOL * top)
+
+
+def null_combinations(fit: Sequence[FitParameter], jac: np.ndarray) -> list[str]:
+    """The parameters in each combination the Jacobian cannot tell apart (a null vector
+    of J: changing them together so changes no measured value)."""
+    if jac.size == 0:
+        return []
+    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
+    out = []
+    for s, v in zip(sv, vt, strict=True):
+        if s > RANK_TOL * sv[0]:
+            continue
+        names = [fit[j].parameter for j in range(len(fit)) if abs(v[j]) > NULL_SHARE]
+        out.append(" and ".join(names))
+    return out
+
+
 def _unreachable(problem: Problem, best: _Evaluation, z: np.ndarray) -> str:
     """Why a measured time is out of reach inside the bounds, or ''."""
     if not any(z[j] <= AT_BOUND or z[j] >= 1.0 - AT_BOUND for j in range(len(z))):
@@ -291,35 +356,72 @@ def calibrate(params: Parameters, t_end: float, progress: Progress = quiet) -> C
             "Calibration sheet naming the parameters to fit"
         )
     spec = test.calibration
+    refused = too_many_parameters(spec, test.runs)
+    if refused is not None:
+        raise refused
     problem = Problem(params, spec, test, t_end, progress)
     sol, n_starts = _best(problem, progress)
-    z = np.asarray(sol.x)
-    best = problem.evaluate(problem.values(z))
-    m, n = best.residuals.size, len(spec.parameters)
-    jac_si = np.asarray(sol.jac) / problem.span  # d residual / d value [1/SI]
+    z = np.asarray(sol.x, dtype=float)
+    jac = np.asarray(sol.jac)
+    lost = uninformed(jac)
+    if lost.all():
+        raise CalibrationError(
+            "calibration: the runs inform none of the parameters ("
+            + ", ".join(p.parameter for p in spec.parameters)
+            + "): across its bounds each changes the measured values by less than one "
+            "standard uncertainty; nothing was written. Fit what the runs act on"
+        )
+    values = problem.values(z)
+    for j in np.flatnonzero(lost):  # left as the workbook has it, said so below
+        values[j] = spec.parameters[j].nominal
+        z[j] = (values[j] - problem.low[j]) / problem.span[j]
+    best = problem.evaluate(values)
+    keep = np.flatnonzero(~lost)
+    informed = [spec.parameters[j] for j in keep]
+    m, n = best.residuals.size, len(informed)
+    jac_si = jac[:, keep] / problem.span[keep]  # d residual / d value [1/SI]
     chi2 = float(best.residuals @ best.residuals)
     cov, rank = covariance(jac_si, chi2, m - n)
     why = _unreachable(problem, best, z)
     if why:
         raise CalibrationError(why)
-    warnings = identifiability(spec.parameters, z, cov, rank, m)
+    warnings = [_not_informed(p, float(np.linalg.norm(jac[:, j]))) for j, p in
+                enumerate(spec.parameters) if lost[j]]  # fmt: skip
+    warnings += identifiability(informed, z[keep], cov, rank, m)
+    if rank < n:
+        warnings += [
+            f"not told apart by the runs (a change of them together changes no measured "
+            f"value): {names}"
+            for names in null_combinations(informed, jac[:, keep])
+        ]
     warnings += _misfits(problem, best)
-    se = np.sqrt(np.diag(cov)) if cov is not None else None
+    se_informed = np.sqrt(np.diag(cov)) if cov is not None else None
+    se: dict[int, float] = (
+        {}
+        if se_informed is None
+        else {int(j): float(s) for j, s in zip(keep, se_informed, strict=True)}
+    )
     fitted = tuple(
         FittedParameter(
             parameter=p.parameter,
             value=float(best.values[j]),
-            standard_error=None if se is None else float(se[j]),
-            at_bound=bool(z[j] <= AT_BOUND or z[j] >= 1.0 - AT_BOUND),
+            standard_error=se.get(j),
+            at_bound=bool(not lost[j] and (z[j] <= AT_BOUND or z[j] >= 1.0 - AT_BOUND)),
             low=p.low,
             high=p.high,
             initial=p.initial,
             unit=p.unit,
             si_unit=p.si_unit,
+            fitted=not bool(lost[j]),
         )
         for j, p in enumerate(spec.parameters)
     )
-    corr = None if cov is None or se is None else cov / np.outer(se, se)
+    corr = None
+    if cov is not None and se_informed is not None:
+        # over every Calibration row, in order; a row left at the workbook value has no
+        # correlation with the others (0, and 1 with itself)
+        corr = np.eye(len(spec.parameters))
+        corr[np.ix_(keep, keep)] = cov / np.outer(se_informed, se_informed)
     runs = tuple(comparison(params, run, r) for run, r in zip(test.runs, best.results, strict=True))
     return CalibrationResult(
         parameters=fitted,
@@ -333,6 +435,17 @@ def calibrate(params: Parameters, t_end: float, progress: Progress = quiet) -> C
         evaluations=problem.evaluations,
         method=METHOD,
         fitted_to=fitted_to(test),
+    )
+
+
+def _not_informed(p: FitParameter, change: float) -> str:
+    where = f" ({p.cell})" if p.cell else ""
+    return (
+        f"{p.parameter}{where} is not informed by the runs: across its bounds it changes the "
+        f"measured values by {change:.2g} standard uncertainties in all (below "
+        f"{NOT_INFORMED:g}), so they cannot determine it; left at the workbook value and "
+        "not written to calibrated.xlsx (fit it to runs it acts on, e.g. shear runs for a "
+        "DrillPipe strength)"
     )
 
 

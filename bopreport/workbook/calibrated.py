@@ -83,8 +83,9 @@ def _note(old: str, text: str) -> str:
 
 def _set_key(
     book: _Sheets, sheet: str, key: str, value: Any, note: str, se: float | None = None
-) -> None:
-    """Write a parameter sheet's key (a number [SI] or a text), adding its row if absent."""
+) -> str:
+    """Write a parameter sheet's key (a number [SI] or a text), adding its row if absent;
+    returns the value as written ('25.3 kN +/- 0.4', blank for a text)."""
     k = S.parameter_sheet(sheet).key(key)
     ws = book.worksheet(sheet)
     if ws is None:
@@ -92,26 +93,32 @@ def _set_key(
         ws.append(list(S.PARAMETER_HEADER))
     read = book.parameters(sheet) if book.matched.get(sheet) is not None else ParameterValues()
     cell = read.cells.get(key)
-    entered, unit = value, ""
+    entered, unit, written = value, "", ""
     if k.kind == "float":
         unit = read.units.get(key, "") if cell else ("" if k.unit == "-" else k.unit)
         entered = from_si(value, unit, k.dimension) if unit else value
-        note = f"{note}: {_shown(value, unit, k.dimension)}"
+        written = _shown(value, unit, k.dimension)
         if se is not None:
             # a difference, so an offset unit (degC) converts right
             step = from_si(value + se, unit, k.dimension) - entered if unit else se
+            written += f" +/- {fmt(step)}"
+        else:
+            written += " (no standard error)"
+        note = f"{note}: {_shown(value, unit, k.dimension)}"
+        if se is not None:
             note += f" +/- {fmt(step)} (1 standard error)"
         old = read.values.get(key)
         if old is not None:
             note += f"; was {_shown(old, unit, k.dimension)}"
     if cell is None:
         ws.append([key, entered, unit or None, note])
-        return
+        return written
     row = ws[cell].row
     ws.cell(row, 2).value = entered
     if k.kind == "float":
         ws.cell(row, 3).value = unit or None
     ws.cell(row, 4).value = _note(str(ws.cell(row, 4).value or ""), note)
+    return written
 
 
 def _scaled(value: Any, column: str, f: float, where: str) -> float:
@@ -144,17 +151,34 @@ def _set_factor(book: _Sheets, factor: str, f: float, note: str) -> None:
             break
 
 
-def calibrated_workbook(data: bytes, path: Path, fitted: Sequence[Fitted], fitted_to: str) -> bytes:
-    """The bytes of calibrated.xlsx from the input's validated ``data``."""
+def calibrated_workbook(
+    data: bytes,
+    path: Path,
+    fitted: Sequence[Fitted],
+    fitted_to: str,
+    not_fitted: Sequence[str] = (),
+) -> bytes:
+    """The bytes of calibrated.xlsx from the input's validated ``data``.
+
+    ``not_fitted``: Calibration rows the runs did not inform, left as entered. The fit is
+    recorded on the Study sheet for the build's page 1: ``calibration`` (to which runs,
+    when), ``calibration_fit`` (each fitted value +/- its standard error, in the unit it
+    was entered in) and ``calibration_not_fitted``.
+    """
     book = _Sheets(data, Path(path).name)
+    record = []
     for parameter, value, se in fitted:
         if parameter in TABLE_COLUMNS:
             error = "" if se is None else f" +/- {fmt(se)} (1 standard error)"
             _set_factor(book, parameter, value, f"{parameter} {fmt(value)}{error}, {fitted_to}")
+            shown = f"x {fmt(value)}" + (f" +/- {fmt(se)}" if se is not None else "")
+            record.append(f"{parameter} {shown}")
         else:
             sheet, key = parameter.split(".")
-            _set_key(book, sheet, key, value, fitted_to, se)
+            record.append(f"{parameter} = {_set_key(book, sheet, key, value, fitted_to, se)}")
     _set_key(book, S.STUDY.name, "calibration", fitted_to[:MAX_NAME], "")
+    _set_key(book, S.STUDY.name, "calibration_fit", "; ".join(record)[:MAX_NOTE], "")
+    _set_key(book, S.STUDY.name, "calibration_not_fitted", " ".join(not_fitted)[:MAX_NOTE], "")
     out = io.BytesIO()
     book.book.save(out)
     return out.getvalue()

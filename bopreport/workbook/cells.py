@@ -58,7 +58,8 @@ MESSAGE_LIMIT = 400  # characters; a message may quote a cell of up to 32,767
 # unbroken line's length).
 MAX_NAME = 200
 MAX_NOTE = 2000
-_LONG_TEXT_KEYS = ("source",)  # a citation: allowed the length of a note
+# a citation, and what bopreport calibrate records: allowed the length of a note
+_LONG_TEXT_KEYS = ("source", "calibration_fit", "calibration_not_fitted")
 
 
 class UnitInValue(Exception):

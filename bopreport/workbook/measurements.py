@@ -223,6 +223,8 @@ _FIT_KEYS = (
     "fit_trace_points",
     "fit_starts",
     "calibration",
+    "calibration_fit",
+    "calibration_not_fitted",
 )
 
 
@@ -249,5 +251,7 @@ def check(
             trace_points=v["fit_trace_points"],
             starts=v["fit_starts"],
             calibrated=v["calibration"],
+            fit_record=v["calibration_fit"],
+            not_fitted=tuple(v["calibration_not_fitted"].split()),
         )
     return P.AcceptanceTest(runs=runs, calibration=calibration)

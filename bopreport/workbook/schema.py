@@ -1386,6 +1386,21 @@ FIT_KEYS = (
         "says that the Calibration rows' values in this workbook are fitted ones.",
         default="",
     ),
+    Key(
+        "calibration_fit",
+        "str",
+        "Written by bopreport calibrate: each fitted parameter with its value and standard "
+        "error in the unit entered ('Friction.coulomb_force = 20.1 kN +/- 0.3'); page 1 of "
+        "a build prints it.",
+        default="",
+    ),
+    Key(
+        "calibration_not_fitted",
+        "str",
+        "Written by bopreport calibrate: the Calibration rows the runs did not inform, left "
+        "at the workbook value (space-separated names); they are not calibrated.",
+        default="",
+    ),
 )
 STUDY = ParameterSheet(STUDY.name, STUDY.description, STUDY.keys + FIT_KEYS, STUDY.required)
 
