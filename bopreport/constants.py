@@ -15,6 +15,9 @@ FOOT = 0.3048  # [m], exact
 POUND = 0.45359237  # pound mass [kg], exact
 LBF = POUND * G  # pound force [N] = 4.4482216152605, exact
 PSI = LBF / INCH**2  # [Pa] = 6894.757293168361, exact
+# The default seal criterion's reference (simulation.requirement.seal_criterion): the
+# regulated manifold pressure ram BOPs are specified to operate at, above the vent
+SEAL_REFERENCE_PRESSURE = 1500.0 * PSI  # [Pa]
 LB_PER_FT = POUND / FOOT  # pipe nominal weight [kg/m]
 US_GAL = 3.785411784e-3  # [m^3], exact (231 in^3)
 US_GPM = US_GAL / 60.0  # [m^3/s]

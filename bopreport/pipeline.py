@@ -35,6 +35,7 @@ from bopreport.compliance.limits import (
 from bopreport.compliance.line_model import lumped_line_warning
 from bopreport.compliance.operator import operator_pressure_check
 from bopreport.compliance.regulatory import regulatory_quantities
+from bopreport.compliance.requirement import seal_assumption_warning
 from bopreport.compliance.sizing import sizing_warning, stack_sizing
 from bopreport.errors import InputError, Issue, SimulationError
 from bopreport.inputs import LoadedWorkbook
@@ -230,8 +231,8 @@ def build(
             margin, curve = regulator_study(params, sid, strictest, t_end, progress)
         margins.append(margin)
         curves.append(curve)
-    accumulator = accumulator_checks(params, results)
     shear = shear_check(params, results.get(SCENARIO_2))
+    accumulator = accumulator_checks(params, results, shear)
     sizing = stack_sizing(params, results, shear)
     verdict, reason = final_verdict(checks, accumulator, params.supply.gas_model, results, sizing)
     answers = closing_answers(params, results, margins, strictest)
@@ -244,7 +245,15 @@ def build(
     progress("assessing the results")
     overrides = limit_overrides(params)
     warnings = all_warnings(loaded, results)
-    warnings += tuple(w for w in (sizing_warning(sizing), lumped_line_warning(params, checks)) if w)
+    warnings += tuple(
+        w
+        for w in (
+            seal_assumption_warning(params),
+            sizing_warning(sizing),
+            lumped_line_warning(params, checks),
+        )
+        if w
+    )
     if operator is not None and not operator.passed:
         warnings += (f"operator: {operator.message}",)
     return BuildResult(
@@ -353,6 +362,8 @@ def simulate_run(
     checks = time_checks(params, applicable, results)
     doc = simulate_document(loaded, results, skipped, checks, overall_verdict(checks))
     doc["warnings"] = list(all_warnings(loaded, results))  # as in results.json
+    if seal_assumption_warning(params):
+        doc["warnings"].append(seal_assumption_warning(params))
     # issue 12.1: the quasi-static answer (simulate runs no set-point search)
     answers = closing_answers(params, results, [], strictest)
     doc["answers"] = [a.to_dict() for a in answers]

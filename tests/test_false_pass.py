@@ -291,3 +291,101 @@ def test_a_parameter_the_runs_do_not_inform_is_left_at_the_workbook_value(tmp_pa
     assert "fitted to SYN-1000, SYN-1500, SYN-2500" in text
     assert "Friction.coulomb_force = " in text and "+/-" in text
     assert "not fitted" in text and "DrillPipe.tensile_strength" in text
+
+
+# ------------------------------------------------------------------ 6 seal vs regulator
+
+
+def _surface_at(tmp_path: Path, psi: float) -> Path:
+    import openpyxl
+
+    from tests.conftest import ROOT, find_row
+
+    wb = openpyxl.load_workbook(ROOT / "input_sheets" / "surface_13_5_8_10k.xlsx")
+    ws = wb["Supply"]
+    ws.cell(find_row(ws, "regulator_pressure"), 2).value = psi
+    path = tmp_path / f"surface_{psi:g}.xlsx"
+    wb.save(path)
+    return path
+
+
+def test_raising_the_regulator_keeps_the_seal_pressure_and_the_seal(tmp_path: Path) -> None:
+    """The surface example's 13-5/8 in ram (accumulator 3000 psi, adiabatic bank) seals at
+    its 1500 psi set point. At 3000 psi the old default asked 0.9 x 3000 = 2700 psi of a
+    bank that falls below that as the ram strokes: 'closed, no seal-off'. The seal belongs
+    to the ram: the same pressure at both set points, and a higher set point still seals."""
+    from bopreport.pipeline import simulate_run
+    from bopreport.simulation.requirement import seal_criterion
+
+    runs = {}
+    for psi in (1500.0, 3000.0):
+        doc, loaded, results, _ = simulate_run(_surface_at(tmp_path, psi))
+        assert loaded.parameters is not None
+        runs[psi] = (results["scenario_1"], seal_criterion(loaded.parameters), doc)
+    low, high = runs[1500.0], runs[3000.0]
+    assert low[1].pressure == high[1].pressure  # one number, whatever the regulator
+    assert high[1].basis == "reference_fraction"
+    # 0.9 x (1500 psi less the head to the chamber): at most 1350 psi
+    assert high[1].pressure <= 0.9 * 1500 * 6894.757293168361 * (1 + 1e-12)
+    assert low[0].seal_time is not None and high[0].seal_time is not None
+    assert high[0].seal_time <= low[0].seal_time  # more pressure seals no later
+    warned = [w for w in high[2]["warnings"] if w.startswith("Supply: seal-off is ASSUMED")]
+    assert len(warned) == 1 and "MOPFLPS" in warned[0] and "1,349 psi" in warned[0]
+
+
+def test_an_oem_mopflps_replaces_the_assumption(tmp_path: Path) -> None:
+    from bopreport.compliance.requirement import seal_assumption_warning
+    from bopreport.pipeline import check_workbook
+
+    params = check_workbook(make_edited(tmp_path, {"Supply": {"mopflps": (1000, "psi")}}))
+    assert params.parameters is not None
+    assert seal_assumption_warning(params.parameters) == ""
+    default = check_workbook(make_edited(tmp_path, name="default.xlsx")).parameters
+    assert default is not None and "ASSUMED at 1,350 psi" in seal_assumption_warning(default)
+
+
+# ------------------------------------------------------------------ 7 accumulator, annular
+
+BANK = {
+    "supply_mode": "accumulator",
+    "accumulator_charge_pressure": (3000, "psi"),
+    "accumulator_precharge_pressure": (1000, "psi"),
+    "bottle_volume": (11, "gal"),
+    "bottle_count": 40,
+    "minimum_operating_pressure": (1200, "psi"),
+}
+
+
+def test_a_bank_above_its_minimum_that_cannot_shear_fails(tmp_path: Path) -> None:
+    """The thesis pipe on a 40 x 11 gal bank (3000/1000 psi): after close-open-close the
+    bank is far above the 1200 psi minimum operating pressure, but below what the shear
+    needs at the regulator; the check must fail on the shear's own requirement."""
+    from bopreport.compliance.accumulator import accumulator_checks
+    from bopreport.compliance.checks import shear_check
+    from bopreport.compliance.limits import governing_limits, horizon
+    from bopreport.pipeline import run_scenarios
+
+    params = check_workbook(make_edited(tmp_path, {"Supply": BANK})).parameters
+    assert params is not None
+    _, strictest = governing_limits(params)
+    results, _ = run_scenarios(params, horizon(params, strictest))
+    shear = shear_check(params, results.get("scenario_2"))
+    needed = next(r for r in shear.rows if r.selected).regulator_pressure_needed
+    psi = 6894.757293168361
+    assert needed > 1200 * psi  # the shear asks more than the workbook's minimum
+    checks = accumulator_checks(params, results, shear)
+    assert checks
+    for c in checks:
+        assert c.required_pressure == needed  # the floor is the shear's requirement
+        assert "the shear" in c.function_basis
+        if c.pressure_after is not None and c.pressure_after < needed:
+            assert not c.passed
+        # and it would have passed against 1200 psi: the false PASS this closes
+        assert c.pressure_after is None or c.pressure_after >= 1200 * psi
+    assert not any(c.passed for c in checks)
+
+
+def test_an_annular_simulated_as_a_ram_is_said_plainly(tmp_path: Path) -> None:
+    loaded = check_workbook(make_edited(tmp_path, {"Project": {"preventer": "annular"}}))
+    warned = [w for w in loaded.warnings if (w.sheet, w.key) == ("Project", "preventer")]
+    assert len(warned) == 1 and "simulates a RAM preventer" in warned[0].message

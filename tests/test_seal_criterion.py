@@ -2,8 +2,9 @@
 
 The seal pressure is a fixed close-chamber pressure: ``Supply.seal_pressure``; else
 ``Supply.mopflps + p_well / closing ratio``; else ``seal_pressure_fraction`` x the static
-close-chamber pressure at the regulator set point. The thesis lines have no elevation
-change, so that static pressure is the set point itself (checked in each test).
+close-chamber pressure at a reference set point of 1500 psi above the vent, whatever the
+regulator. The thesis lines have no elevation change and vent to the reservoir, so that
+static pressure is 1500 psi itself (checked in each test).
 """
 
 from __future__ import annotations
@@ -61,7 +62,7 @@ def test_a_bank_that_runs_dry_does_not_seal_and_fails(edited) -> None:
     assert stored < swept
     r = simulate(params, "scenario_1")
     assert r.seal_pressure == pytest.approx(0.9 * 1500 * PSI, rel=1e-12)
-    assert r.seal_basis == "set_point_fraction"
+    assert r.seal_basis == "reference_fraction"
     assert r.seal_time is None
     assert "the bank fell to" in r.message and "by the end of stroke" in r.message
     assert "sealing needs 9.31 MPa (1,350 psi) at the chamber" in r.message
@@ -111,15 +112,20 @@ def test_a_given_seal_pressure_wins_and_one_above_the_supply_never_seals(edited)
     assert "the supply holds at most 10.34 MPa (1,500 psi) there" in r.message
 
 
-def test_the_fraction_is_of_the_set_point_not_of_the_drooping_bank() -> None:
+def test_the_fraction_is_of_the_reference_not_of_the_drooping_bank() -> None:
     """The subsea example's bank droops during the close, but both closing scenarios seal
-    against the same pressure: 0.9 x the static chamber pressure at the set point."""
+    against the same pressure: the sea it vents to (1025 kg/m^3 x g x 1500 m = 15.08 MPa)
+    plus 0.9 x the static chamber pressure above it at the reference set point, 1500 psi
+    above that sea."""
     params = load_parameters(ROOT / "input_sheets" / "subsea_18_3_4_15k.xlsx").parameters
     crit = seal_criterion(params)
     r1 = simulate(params, "scenario_1")
     r2 = simulate(params, "scenario_2")
     assert r1.seal_pressure == r2.seal_pressure == crit.pressure
-    assert crit.pressure == pytest.approx(0.9 * crit.static_at_set_point, rel=1e-12)
+    assert crit.reference == pytest.approx(1500 * PSI + 1025 * 9.80665 * 1500, rel=1e-9)
+    sea = 1025 * 9.80665 * 1500
+    expected = sea + 0.9 * (crit.static_at_reference - sea)
+    assert crit.pressure == pytest.approx(expected, rel=1e-9)
     assert float(np.min(r1.series["p_bank"])) < params.supply.accumulator_charge_pressure
 
 

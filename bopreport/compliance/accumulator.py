@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from bopreport.compliance.requirement import break_away_requirement
 from bopreport.constants import P_ATM, PSI
 from bopreport.hydraulics.gas import (
     Bank,
@@ -47,8 +48,9 @@ from bopreport.hydraulics.gas import (
     to_absolute,
     to_gauge,
 )
-from bopreport.outcome import AccumulatorCheck
+from bopreport.outcome import AccumulatorCheck, ShearCheck
 from bopreport.parameters import Parameters
+from bopreport.simulation.requirement import seal_criterion, static_balance
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, OPENING
 
@@ -158,18 +160,23 @@ def check_accumulator(
     required: float,
     minimum_operating_pressure: float,
     precharge_margin: float = PRECHARGE_MARGIN_BSEE,
+    function_pressure: tuple[float, str] = (0.0, ""),
 ) -> AccumulatorCheck:
     """Deliver ``required`` [m^3] from the charged bank and compare what pressure is left.
 
     Fails when the bank empties, or when the pressure left is below the minimum
-    operating pressure or below precharge + ``precharge_margin`` (default 200 psi, the
-    removed rule of :data:`PRECHARGE_MARGIN_SOURCE`; pass 0 to drop it). All gauge [Pa].
+    operating pressure, below precharge + ``precharge_margin`` (default 200 psi, the
+    removed rule of :data:`PRECHARGE_MARGIN_SOURCE`; pass 0 to drop it), or below
+    ``function_pressure`` (the pressure the function itself needs, and what it is: a
+    bank above its minimum operating pressure that cannot shear has not passed). All
+    gauge [Pa].
     """
     if required < 0.0:
         raise ValueError("required volume must not be negative")
     if precharge_margin < 0.0:
         raise ValueError("precharge_margin must not be negative")
-    p_req = max(minimum_operating_pressure, bank.precharge_pressure + precharge_margin)
+    p_fn, fn_basis = function_pressure
+    p_req = max(minimum_operating_pressure, bank.precharge_pressure + precharge_margin, p_fn)
     usable = usable_volume(bank, p_req)
     p_after = pressure_after_delivery(bank, required)
     if p_after is None:
@@ -181,9 +188,10 @@ def check_accumulator(
     else:
         passed = p_after >= p_req
         word = "at or above" if passed else "below"
+        why = f", {fn_basis}" if fn_basis and p_fn >= p_req else ""
         message = (
             f"{bank.gas_model}: {p_after / PSI:.0f} psi left after {required * 1e3:.4g} L, "
-            f"{word} the required {p_req / PSI:.0f} psi (usable {usable * 1e3:.4g} L)"
+            f"{word} the required {p_req / PSI:.0f} psi{why} (usable {usable * 1e3:.4g} L)"
         )
     return AccumulatorCheck(
         gas_model=bank.gas_model,
@@ -197,11 +205,39 @@ def check_accumulator(
         charge_pressure=bank.charge_pressure,
         passed=passed,
         message=message,
+        function_pressure=p_fn,
+        function_basis=fn_basis,
     )
 
 
+def function_requirement(params: Parameters, shear: ShearCheck | None = None) -> tuple[float, str]:
+    """(bank pressure [Pa gauge], what it is) the simulated function itself needs: the
+    selected shear method's regulator requirement when the ram shears a pipe, else the
+    free ram's break-away requirement against the well (zero flow, thesis eq. 48), and
+    the seal pressure at the regulator when the OEM gives it (Supply.seal_pressure or
+    MOPFLPS; an assumed seal pressure is not made a floor), each plus the regulator's
+    drop. It enters the floor whether or not a Functions sheet is given."""
+    sup = params.supply
+    drop = sup.regulator_drop
+    needs: list[tuple[float, str]] = []
+    selected = [r for r in shear.rows if r.selected] if shear is not None else []
+    if selected and selected[0].regulator_pressure_needed is not None:
+        needs.append((selected[0].regulator_pressure_needed, f"the shear ({selected[0].label})"))
+    needs.append((break_away_requirement(params, 0.0), "the ram's break-away against the well"))
+    crit = seal_criterion(params)
+    if crit.basis in ("given", "mopflps"):
+        head = (
+            sup.regulator_pressure
+            - static_balance(params, "close", sup.regulator_pressure).chamber_pressure
+        )
+        needs.append((crit.pressure + head, "the seal-off pressure"))
+    pressure, what = max(needs, key=lambda n: n[0])
+    extra = f" + regulator drop {drop / PSI:.0f} psi" if drop else ""
+    return pressure + drop, f"what {what} needs ({pressure / PSI:.0f} psi at the regulator{extra})"
+
+
 def accumulator_checks(
-    params: Parameters, results: dict[str, Result]
+    params: Parameters, results: dict[str, Result], shear: ShearCheck | None = None
 ) -> tuple[AccumulatorCheck, ...]:
     """Usable bank volume against the close volume, per gas model, when a bank is given."""
     sup = params.supply
@@ -222,11 +258,13 @@ def accumulator_checks(
     if sup.gas_model not in models:
         models.append(sup.gas_model)
     temperature = sup.precharge_temperature or params.fluid.temperature
+    own = function_requirement(params, shear)
     return tuple(
         check_accumulator(
             bank_from_supply(dataclasses.replace(sup, gas_model=model), temperature),
             need,
             sup.minimum_operating_pressure,
+            function_pressure=own,
         )
         for model in models
     )

@@ -28,10 +28,18 @@ class AccumulatorCheck:
     charge_pressure: float
     passed: bool
     message: str = ""
+    # the bank pressure the simulated function itself needs (its shear or break-away
+    # requirement at the regulator, plus the regulator's drop), and what it is
+    function_pressure: float = 0.0
+    function_basis: str = ""
 
     @property
     def required_pressure(self) -> float:
-        return max(self.minimum_operating_pressure, self.precharge_pressure + self.precharge_margin)
+        return max(
+            self.minimum_operating_pressure,
+            self.precharge_pressure + self.precharge_margin,
+            self.function_pressure,
+        )
 
     @property
     def volume_margin(self) -> float | None:
@@ -52,6 +60,8 @@ class AccumulatorCheck:
             "precharge_pressure_pa": self.precharge_pressure,
             "precharge_margin_pa": self.precharge_margin,
             "charge_pressure_pa": self.charge_pressure,
+            "function_pressure_pa": self.function_pressure,
+            "function_basis": self.function_basis,
             "volume_margin": self.volume_margin,
             "pass": self.passed,
             "message": self.message,

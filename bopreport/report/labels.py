@@ -7,7 +7,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from bopreport.report.format import fmt_p, fmt_percent, scenario_short
+from bopreport.constants import SEAL_REFERENCE_PRESSURE
+from bopreport.report.format import fmt_p, scenario_short
 
 if TYPE_CHECKING:
     from bopreport.outcome import BuildResult
@@ -39,24 +40,22 @@ def seal_floor_note(build: BuildResult) -> str:
     hits = []
     for a in build.answers:
         r = build.scenarios.get(a.scenario)
-        if r is None or r.seal_basis != "set_point_fraction" or r.seal_pressure is None:
+        if r is None or r.seal_basis != "reference_fraction" or r.seal_pressure is None:
             continue
-        if a.search != "found" or a.set_point_needed is None:
+        if a.search != "found" or a.set_point_needed is None or r.seal_reference is None:
             continue
-        static = r.seal_pressure / sup.seal_pressure_fraction
-        floor = r.seal_pressure + (sup.regulator_pressure - static)  # + head to the chamber
+        vent = r.seal_reference - SEAL_REFERENCE_PRESSURE
+        static = vent + (r.seal_pressure - vent) / sup.seal_pressure_fraction  # at the reference
+        floor = r.seal_pressure + (r.seal_reference - static)  # + head to the chamber
         if a.set_point_needed <= floor * (1.0 + SEAL_FLOOR_BAND):
-            hits.append((scenario_short(a.scenario), a.set_point_needed, floor))
+            hits.append((scenario_short(a.scenario), a.set_point_needed, floor, r.seal_reference))
     if not hits:
         return ""
-    which = ", ".join(f"scenario {s}: {fmt_p(need)}" for s, need, _ in hits)
+    which = ", ".join(f"scenario {s}: {fmt_p(need)}" for s, need, _, _ in hits)
     return (
         f"Minimum regulator pressure ({which}) is set by the assumed seal pressure "
-        f"({fmt_percent(sup.seal_pressure_fraction)} of the static close-chamber pressure at "
-        f"the {fmt_p(sup.regulator_pressure)} set point, Supply.seal_pressure_fraction): "
-        "below it no run can seal, so it restates that assumption rather than the closing "
-        "time. Give the OEM's MOPFLPS (Supply.mopflps) or Supply.seal_pressure to make "
-        "this a finding."
+        "(Seal-off, above): below it no run can seal, so it restates that assumption, not "
+        "the closing time; the OEM's MOPFLPS makes it a finding."
     )
 
 
@@ -67,8 +66,10 @@ def accumulator_scope(build: BuildResult) -> tuple[str, str]:
     a = build.accumulator[0]
     note = (
         f"This check answers: can the bank close, open and close this function at this "
-        f"well's pressure? Its floor is the workbook's minimum operating pressure "
-        f"({fmt_p(a.minimum_operating_pressure)}) or precharge + margin."
+        f"well's pressure? Its floor is the highest of the workbook's minimum operating "
+        f"pressure ({fmt_p(a.minimum_operating_pressure)}), precharge + margin and "
+        + (f"{a.function_basis}" if a.function_basis else "what the function itself needs")
+        + f": {fmt_p(a.required_pressure)}."
     )
     s = build.sizing
     if s is not None and s.minimum_pressure is not None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from bopreport.constants import SEAL_REFERENCE_PRESSURE
 from bopreport.hydraulics.correlation import Correlation as CorrelationRecord
 from bopreport.report.format import (
     DASH,
@@ -193,19 +194,18 @@ def _seal_criterion(params: Parameters, build: BuildResult) -> str:
             f"minimum operating pressure for a low-pressure seal) + well pressure "
             f"{fmt_pressure(params.well.well_pressure)} / closing ratio {fmt_sig(ratio, 4)}{held}"
         )
-    static = run.seal_pressure / sup.seal_pressure_fraction
-    charged = sup.accumulator_charge_pressure
-    below = (
-        " (the charged bank less the regulator's drop, which is lower)"
-        if sup.mode == "accumulator"
-        and charged is not None
-        and charged - sup.regulator_drop < sup.regulator_pressure
-        else ""
-    )
+    vent = (run.seal_reference or SEAL_REFERENCE_PRESSURE) - SEAL_REFERENCE_PRESSURE
+    static = vent + (run.seal_pressure - vent) / sup.seal_pressure_fraction
+    above = f", {fmt_pressure(vent)} of it the sea the open side vents to" if vent else ""
     return (
-        f"close-chamber pressure reaches {p} = {fmt_percent(sup.seal_pressure_fraction)} of the "
-        f"static close-chamber pressure at the regulator set point{below} "
-        f"({fmt_pressure(static)}), a fixed pressure, not a fraction of a falling bank{held}"
+        f"close-chamber pressure reaches {p}, ASSUMED (no OEM MOPFLPS given): the vent "
+        f"pressure plus {fmt_percent(sup.seal_pressure_fraction)} of the static close-chamber "
+        f"pressure above it ({fmt_pressure(static)}{above}) at a reference set point of "
+        "1,500 psi above the open side's vent, the manifold pressure ram BOPs are specified "
+        "to operate at; one "
+        "pressure for every set point (a seal belongs to the ram and the well, not to the "
+        "regulator), never a fraction of a falling bank. Enter the OEM's MOPFLPS "
+        f"(Supply.mopflps) to replace the assumption{held}"
     )
 
 

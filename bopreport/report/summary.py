@@ -151,7 +151,14 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
         Condition(
             "Preventer",
             f"{fmt_bore(proj.bore_size)} {proj.ram_type.replace('_', ' ')} {proj.preventer}, "
-            f"rated {fmt_pressure(proj.rated_working_pressure)}, {proj.stack_type} stack",
+            f"rated {fmt_pressure(proj.rated_working_pressure)}, {proj.stack_type} stack"
+            + (
+                ". SIMULATED AS A RAM: an annular's packing unit is not modelled, so the "
+                "times below are a ram's, not this annular's"
+                if proj.preventer == "annular"
+                else ""
+            ),
+            "fail" if proj.preventer == "annular" else "",
         ),
         Condition("Operator", _operator(p, build.operator_pressure)),
         Condition("Regulator set point", regulator),
@@ -178,10 +185,39 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
     ]
     # a workbook row that replaces a shipped limit changes what the verdict holds under
     rows += [Condition("Limit override", o, "fail") for o in build.limit_overrides]
+    seal = _seal(build)
+    if seal is not None:
+        rows.append(seal)
     calibration = _calibration(p)
     if calibration:
         rows.append(Condition("Calibration", calibration))
     return tuple(rows)
+
+
+def _seal(build: BuildResult) -> Condition | None:
+    """The seal pressure the closing runs used and its basis; flagged when assumed."""
+    p = build.parameters
+    run = next(
+        (r for r in build.scenarios.values() if r.operation == "close" and r.seal_pressure),
+        None,
+    )
+    if run is None or run.seal_pressure is None:
+        return None
+    seal = fmt_pressure(run.seal_pressure)
+    if run.seal_basis == "mopflps" and p.supply.mopflps is not None:
+        return Condition(
+            "Seal-off",
+            f"{seal} at the close chamber: MOPFLPS {fmt_p(p.supply.mopflps)} (OEM) + well "
+            f"pressure / closing ratio {fmt_sig(p.cylinder.closing_ratio, 3)}",
+        )
+    if run.seal_basis == "given":
+        return Condition("Seal-off", f"{seal} at the close chamber (Supply.seal_pressure)")
+    return Condition(
+        "Seal-off",
+        f"ASSUMED {seal} at the chamber for every set point (no OEM MOPFLPS: vent + "
+        f"{fmt_percent(p.supply.seal_pressure_fraction)} of 1500 psi); enter Supply.mopflps",
+        "fail",
+    )
 
 
 def _calibration(p: Parameters) -> str:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from bopreport.constants import SEAL_REFERENCE_PRESSURE
 from bopreport.hydraulics.drag import drag_force, equivalent_length
 from bopreport.hydraulics.fittings import minor_loss
 from bopreport.hydraulics.friction import darcy_pressure_drop
@@ -242,12 +243,18 @@ def chamber_pressures(
 
 # ------------------------------------------------------------------ seal-off (issue 11.1)
 #
-# The seal pressure is a fixed close-chamber pressure: given, or the OEM's MOPFLPS plus
-# the well pressure over the closing ratio, or a fraction of the static chamber pressure
-# at the regulator set point. Never a fraction of the pressure at the moment: a bank that
-# runs dry would then "seal" at zero.
+# The seal pressure is a fixed close-chamber pressure, a property of the ram and the
+# well, not of the regulator: given, or the OEM's MOPFLPS plus the well pressure over the
+# closing ratio, or (no OEM figure) a fraction of the static chamber pressure at a
+# reference set point of 1,500 psi above the open side's vent, the regulated manifold
+# pressure ram BOPs are specified to operate at (API 16D; the examples' data sheets give
+# 1,500 psi hydraulic operating pressure). Never a fraction of the set point itself, or a
+# higher regulator would ask a higher seal of the same ram (a 3,000 psi bank that cannot
+# hold 2,700 psi turned a sealing ram into "no seal-off"), and never a fraction of the
+# pressure of the moment: a bank that runs dry would then "seal" at zero.
 
-SealBasis = Literal["given", "mopflps", "set_point_fraction"]
+SealBasis = Literal["given", "mopflps", "reference_fraction"]
+REFERENCE_OPERATING_PRESSURE = SEAL_REFERENCE_PRESSURE  # [Pa] above the vent, see above
 
 
 def start_pressure(supply: Supply) -> float:
@@ -270,11 +277,24 @@ class SealCriterion:
     static_at_set_point: float  # static close-chamber pressure at start_pressure
     mopflps: float | None = None
     well_term: float = 0.0  # p_well / closing ratio (basis mopflps)
+    # basis reference_fraction: the reference set point (gauge) and its static chamber
+    # pressure, of which the seal pressure is seal_pressure_fraction
+    reference: float | None = None
+    static_at_reference: float | None = None
+
+
+def reference_set_point(params: Parameters) -> float:
+    """The reference set point of the default seal pressure [Pa gauge]: 1,500 psi above
+    the pressure the open side vents to (the sea at the BOP when vented there)."""
+    p_vent, _ = ambient_pressures(params)
+    return p_vent + REFERENCE_OPERATING_PRESSURE
 
 
 def seal_criterion(params: Parameters) -> SealCriterion:
     """Seal pressure of a close: ``seal_pressure``, else MOPFLPS + p_well / closing ratio,
-    else ``seal_pressure_fraction`` x the static close-chamber pressure at the set point."""
+    else the vent pressure plus ``seal_pressure_fraction`` x the static close-chamber
+    pressure above the vent at the reference set point (:func:`reference_set_point`),
+    whatever the regulator is set to."""
     sup = params.supply
     static = static_balance(params, "close", start_pressure(sup)).chamber_pressure
     if sup.seal_pressure is not None:
@@ -282,4 +302,8 @@ def seal_criterion(params: Parameters) -> SealCriterion:
     if sup.mopflps is not None:
         well = params.well.well_pressure / params.cylinder.closing_ratio
         return SealCriterion(sup.mopflps + well, "mopflps", static, sup.mopflps, well)
-    return SealCriterion(sup.seal_pressure_fraction * static, "set_point_fraction", static)
+    ref = reference_set_point(params)
+    at_ref = static_balance(params, "close", ref).chamber_pressure
+    p_vent = ref - REFERENCE_OPERATING_PRESSURE
+    seal = p_vent + sup.seal_pressure_fraction * (at_ref - p_vent)
+    return SealCriterion(seal, "reference_fraction", static, None, 0.0, ref, at_ref)

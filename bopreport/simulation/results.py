@@ -165,6 +165,9 @@ class Result:
     numerics: dict[str, float] = field(default_factory=dict)
     # which seal criterion gave seal_pressure (requirement.SealBasis); "" for an opening
     seal_basis: str = ""
+    # basis reference_fraction: the reference set point [Pa gauge] the seal pressure is a
+    # fraction of the static chamber pressure at (requirement.reference_set_point)
+    seal_reference: float | None = None
     # the shear's quasi-static verdict (scenario 2 runs that reached full stroke)
     shear_credit: ShearCredit | None = None
 

@@ -603,5 +603,6 @@ class _Run:
             correlations=m.correlations(),
             numerics=m.numerics(),
             seal_basis=self.seal.basis if self.seal else "",
+            seal_reference=self.seal.reference if self.seal else None,
             shear_credit=shear,
         )

@@ -439,6 +439,21 @@ def shear_force_against_section(c: Context) -> list[Issue]:
 
 SHEAR_RAMS = ("shear", "blind_shear")
 
+ANNULAR_AS_RAM = (
+    "preventer = annular, but bopreport simulates a RAM preventer: a piston, rod and stroke "
+    "driving a ram with a ram's friction and seal; an annular's packing unit, its squeeze "
+    "and its closing chamber are not modelled. The annular limits are checked against a "
+    "ram's simulated times, which are not the annular's: do not sign them as an annular's "
+    "closing time"
+)
+
+
+def annular_simulated_as_ram(c: Context) -> list[Issue]:
+    """An annular is checked against its limits, but simulated as a ram: say so."""
+    if c.get("Project", "preventer") != "annular":
+        return []
+    return c.warning("Project", "preventer", ANNULAR_AS_RAM)
+
 
 def shear_ram_without_pipe(c: Context) -> list[Issue]:
     """A shear ram exists to shear: without a pipe that is never checked."""
@@ -591,6 +606,7 @@ RULES: tuple[Rule, ...] = (
     sever_after_rise,
     contact_before_rams_meet,
     shear_ram_without_pipe,
+    annular_simulated_as_ram,
     tensile_not_below_yield,
     wall_against_nominal_weight,
     shear_force_against_section,

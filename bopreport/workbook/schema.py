@@ -474,8 +474,8 @@ SUPPLY = ParameterSheet(
             "seal_pressure",
             "float",
             "Close-chamber pressure that marks seal-off (blank: from mopflps, else "
-            "seal_pressure_fraction of the static close-chamber pressure at the regulator "
-            "set point).",
+            "seal_pressure_fraction of the static close-chamber pressure at a reference set "
+            "point of 1500 psi above the vent, the same for every set point).",
             "pressure",
             "psi",
             default=None,
@@ -485,8 +485,10 @@ SUPPLY = ParameterSheet(
         Key(
             "seal_pressure_fraction",
             "float",
-            "Fraction of the static close-chamber pressure at the regulator set point (never "
-            "of a falling bank) that marks seal-off.",
+            "With no seal_pressure and no mopflps: the fraction of the static close-chamber "
+            "pressure at a reference set point of 1500 psi above the vent (the manifold "
+            "pressure rams are specified to operate at) that marks seal-off; one pressure "
+            "for every regulator set point, never a fraction of a falling bank.",
             default=0.9,
             valid=(0.0, 1.0),
             open_low=True,
@@ -516,8 +518,9 @@ SUPPLY = ParameterSheet(
             "float",
             "Minimum operating pressure for a low-pressure seal (MOPFLPS), from the OEM: "
             "with no seal_pressure, seal-off is at MOPFLPS + well_pressure / closing ratio "
-            "at the close chamber (blank: seal_pressure_fraction of the static close-chamber "
-            "pressure at the regulator set point).",
+            "at the close chamber (blank: an assumed seal pressure, seal_pressure_fraction of "
+            "the static close-chamber pressure at a 1500 psi reference set point above the "
+            "vent; the build asks for MOPFLPS).",
             "pressure",
             "psi",
             default=None,
