@@ -389,3 +389,26 @@ def test_an_annular_simulated_as_a_ram_is_said_plainly(tmp_path: Path) -> None:
     loaded = check_workbook(make_edited(tmp_path, {"Project": {"preventer": "annular"}}))
     warned = [w for w in loaded.warnings if (w.sheet, w.key) == ("Project", "preventer")]
     assert len(warned) == 1 and "simulates a RAM preventer" in warned[0].message
+
+
+def test_a_replaced_limit_is_on_page_one_and_in_the_set_sentence(tmp_path: Path) -> None:
+    """A build with a stricter NORSOK row (29 s for the shipped 30 s): the replacement is
+    a flagged page-1 line naming the shipped value, and the limit set's sentence no longer
+    says 'every shipped row' without the exception."""
+    from bopreport import pipeline
+    from bopreport.report import summary
+    from tests.conftest import NO_STUDY
+
+    path = make_edited(tmp_path, fn=_limits_row((*NORSOK_RAM, 29.0, None)), drop=NO_STUDY)
+    build = pipeline.build(path)
+    assert "EXCEPT 1 shipped row the workbook's Limits sheet replaces (Limits!I2)" in (
+        build.limit_set_reason
+    )
+    rows = {c.label: c for c in summary.conditions(build)}
+    assert rows["Limit override"].css == "fail"
+    assert "NORSOK D-001" in rows["Limit override"].value and "30 s" in rows[
+        "Limit override"
+    ].value
+    assert "not the set as shipped" in rows["Limit set"].value
+    assert any(w.startswith("Limits!I2: ") for w in build.warnings)  # the terminal's list
+    assert any(c.limit == 29.0 for c in build.checks)
