@@ -927,8 +927,8 @@ DRILL_PIPE = ParameterSheet(
             valid=POS,
             open_low=True,
             # sigma A / sqrt(3): 2-3/8 in E-75 tubing about 330 kN, 5-1/2 in S-135 2,200 kN,
-            # heavy casing above 10,000 kN
-            usual=(100e3, 15e6),
+            # heavy casing above 10,000 kN; a wireline or a small coiled tubing tens of kN
+            usual=(20e3, 15e6),
             required_when=when(present=True, shear_method="given"),
         ),
         Key(
