@@ -304,16 +304,19 @@ def _surface_at(tmp_path: Path, psi: float) -> Path:
     wb = openpyxl.load_workbook(ROOT / "input_sheets" / "surface_13_5_8_10k.xlsx")
     ws = wb["Supply"]
     ws.cell(find_row(ws, "regulator_pressure"), 2).value = psi
+    # 12 bottles (120 gal of gas), the count its Source says meets the RP 53 rule only
+    ws.cell(find_row(ws, "bottle_count"), 2).value = 12
     path = tmp_path / f"surface_{psi:g}.xlsx"
     wb.save(path)
     return path
 
 
 def test_raising_the_regulator_keeps_the_seal_pressure_and_the_seal(tmp_path: Path) -> None:
-    """The surface example's 13-5/8 in ram (accumulator 3000 psi, adiabatic bank) seals at
-    its 1500 psi set point. At 3000 psi the old default asked 0.9 x 3000 = 2700 psi of a
-    bank that falls below that as the ram strokes: 'closed, no seal-off'. The seal belongs
-    to the ram: the same pressure at both set points, and a higher set point still seals."""
+    """The surface example's 13-5/8 in ram on 12 bottles (3000/1000 psi, adiabatic) seals
+    at its 1500 psi set point. At 3000 psi the old default asked 0.9 x 3000 = 2700 psi of
+    a bank that falls below that as the ram strokes: 'closed, no seal-off', FAIL (checked
+    on the code before this change). The seal belongs to the ram: the same pressure at
+    both set points, and the higher set point still seals, sooner."""
     from bopreport.pipeline import simulate_run
     from bopreport.simulation.requirement import seal_criterion
 
