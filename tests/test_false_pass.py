@@ -409,9 +409,7 @@ def test_a_replaced_limit_is_on_page_one_and_in_the_set_sentence(tmp_path: Path)
     )
     rows = {c.label: c for c in summary.conditions(build)}
     assert rows["Limit override"].css == "fail"
-    assert "NORSOK D-001" in rows["Limit override"].value and "30 s" in rows[
-        "Limit override"
-    ].value
+    assert "NORSOK D-001" in rows["Limit override"].value and "30 s" in rows["Limit override"].value
     assert "not the set as shipped" in rows["Limit set"].value
     assert any(w.startswith("Limits!I2: ") for w in build.warnings)  # the terminal's list
     assert any(c.limit == 29.0 for c in build.checks)
