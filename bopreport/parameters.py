@@ -361,6 +361,10 @@ class Limit:
     wording: str = ""  # "shall" | "should" | "not known"
     evidence: str = ""  # "primary" | "secondary" | "none" (no public source found)
     limit_sets: tuple[str, ...] = ()  # the LIMIT_SETS the row belongs to
+    # a Limits sheet row only: where it was read ("Limits!I3" for its limit, and the cell
+    # of its source), so that an override of a shipped row is named by its cell
+    cell: str = ""
+    source_cell: str = ""
 
 
 @dataclass(frozen=True)
@@ -624,6 +628,8 @@ class CalibrationSpec:
     trace_points: int = 20
     starts: int = 1
     calibrated: str = ""  # Study.calibration: what bopreport calibrate wrote, or ""
+    fit_record: str = ""  # Study.calibration_fit: each fitted value +/- its standard error
+    not_fitted: tuple[str, ...] = ()  # Study.calibration_not_fitted: rows left as entered
 
 
 @dataclass(frozen=True)

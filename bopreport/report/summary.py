@@ -151,7 +151,14 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
         Condition(
             "Preventer",
             f"{fmt_bore(proj.bore_size)} {proj.ram_type.replace('_', ' ')} {proj.preventer}, "
-            f"rated {fmt_pressure(proj.rated_working_pressure)}, {proj.stack_type} stack",
+            f"rated {fmt_pressure(proj.rated_working_pressure)}, {proj.stack_type} stack"
+            + (
+                ". SIMULATED AS A RAM: an annular's packing unit is not modelled, so the "
+                "times below are a ram's, not this annular's"
+                if proj.preventer == "annular"
+                else ""
+            ),
+            "fail" if proj.preventer == "annular" else "",
         ),
         Condition("Operator", _operator(p, build.operator_pressure)),
         Condition("Regulator set point", regulator),
@@ -164,9 +171,71 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
         ),
         Condition("Pipe", pipe, pipe_css),
         Condition("Well pressure", f"{fmt_pressure(well.well_pressure)} at the ram{well_src}"),
-        Condition("Limit set", build.limit_set),
+        Condition(
+            "Limit set",
+            build.limit_set
+            + (
+                ", with shipped rows replaced by the workbook's Limits sheet (below): not "
+                "the set as shipped"
+                if build.limit_overrides
+                else ""
+            ),
+            "fail" if build.limit_overrides else "",
+        ),
     ]
+    # a workbook row that replaces a shipped limit changes what the verdict holds under
+    rows += [Condition("Limit override", o, "fail") for o in build.limit_overrides]
+    seal = _seal(build)
+    if seal is not None:
+        rows.append(seal)
+    calibration = _calibration(p)
+    if calibration:
+        rows.append(Condition("Calibration", calibration))
     return tuple(rows)
+
+
+def _seal(build: BuildResult) -> Condition | None:
+    """The seal pressure the closing runs used and its basis; flagged when assumed."""
+    p = build.parameters
+    run = next(
+        (r for r in build.scenarios.values() if r.operation == "close" and r.seal_pressure),
+        None,
+    )
+    if run is None or run.seal_pressure is None:
+        return None
+    seal = fmt_pressure(run.seal_pressure)
+    if run.seal_basis == "mopflps" and p.supply.mopflps is not None:
+        return Condition(
+            "Seal-off",
+            f"{seal} at the close chamber: MOPFLPS {fmt_p(p.supply.mopflps)} (OEM) + well "
+            f"pressure / closing ratio {fmt_sig(p.cylinder.closing_ratio, 3)}",
+        )
+    if run.seal_basis == "given":
+        return Condition("Seal-off", f"{seal} at the close chamber (Supply.seal_pressure)")
+    return Condition(
+        "Seal-off",
+        f"ASSUMED {seal} at the chamber for every set point (no OEM MOPFLPS: vent + "
+        f"{fmt_percent(p.supply.seal_pressure_fraction)} of 1500 psi); enter Supply.mopflps",
+        "fail",
+    )
+
+
+def _calibration(p: Parameters) -> str:
+    """What bopreport calibrate fitted in this workbook, to which runs, with the standard
+    errors (the Study sheet's record), and the rows it left as entered."""
+    spec = p.acceptance.calibration if p.acceptance is not None else None
+    if spec is None or not spec.calibrated:
+        return ""
+    fitted = spec.fit_record or (
+        "the Calibration rows' values (their standard errors are not recorded on the Study "
+        "sheet: calibrate again to record them)"
+    )
+    text = f"{spec.calibrated}: {fitted}"
+    if spec.not_fitted:
+        text += "; not fitted, the runs do not inform them (left as entered): " + ", ".join(
+            spec.not_fitted
+        )
+    return text
 
 
 def _governing(checks: list[Check]) -> tuple[str, str, str]:

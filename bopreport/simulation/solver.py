@@ -730,6 +730,7 @@ class _Run:
             correlations=m.correlations(),
             numerics=m.numerics(),
             seal_basis=self.seal.basis if self.seal else "",
+            seal_reference=self.seal.reference if self.seal else None,
             shear_credit=shear,
             end_state=State.from_model(m, self.y_final),
         )

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import get_args
 
 from bopreport import parameters as P
-from bopreport.constants import INCH, PSI, US_GAL
+from bopreport.constants import INCH, LB_PER_FT, PSI, US_GAL
 from bopreport.units import SI_DISPLAY, is_unit_of, quantity_text
 
 REQUIRED = object()  # sentinel: no default, the value must be given
@@ -535,8 +535,8 @@ SUPPLY = ParameterSheet(
             "seal_pressure",
             "float",
             "Close-chamber pressure that marks seal-off (blank: from mopflps, else "
-            "seal_pressure_fraction of the static close-chamber pressure at the regulator "
-            "set point).",
+            "seal_pressure_fraction of the static close-chamber pressure at a reference set "
+            "point of 1500 psi above the vent, the same for every set point).",
             "pressure",
             "psi",
             default=None,
@@ -546,8 +546,10 @@ SUPPLY = ParameterSheet(
         Key(
             "seal_pressure_fraction",
             "float",
-            "Fraction of the static close-chamber pressure at the regulator set point (never "
-            "of a falling bank) that marks seal-off.",
+            "With no seal_pressure and no mopflps: the fraction of the static close-chamber "
+            "pressure at a reference set point of 1500 psi above the vent (the manifold "
+            "pressure rams are specified to operate at) that marks seal-off; one pressure "
+            "for every regulator set point, never a fraction of a falling bank.",
             default=0.9,
             valid=(0.0, 1.0),
             open_low=True,
@@ -577,8 +579,9 @@ SUPPLY = ParameterSheet(
             "float",
             "Minimum operating pressure for a low-pressure seal (MOPFLPS), from the OEM: "
             "with no seal_pressure, seal-off is at MOPFLPS + well_pressure / closing ratio "
-            "at the close chamber (blank: seal_pressure_fraction of the static close-chamber "
-            "pressure at the regulator set point).",
+            "at the close chamber (blank: an assumed seal pressure, seal_pressure_fraction of "
+            "the static close-chamber pressure at a 1500 psi reference set point above the "
+            "vent; the build asks for MOPFLPS).",
             "pressure",
             "psi",
             default=None,
@@ -958,6 +961,8 @@ DRILL_PIPE = ParameterSheet(
             "in",
             default=None,
             valid=(0.0, None),
+            # API 5DP tube bodies: 1.815 in (2-3/8 in 6.65 ppf) to 5.965 in (6-5/8 in 25.2)
+            usual=(1.0 * INCH, 6.2 * INCH),
             required_when=PIPE,
         ),
         Key(
@@ -970,6 +975,9 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
+            # API 5DP 2-3/8 in 4.85 ppf to 6-5/8 in 27.7 ppf; heavy-weight pipe and casing
+            # to about 70 ppf
+            usual=(4.0 * LB_PER_FT, 80.0 * LB_PER_FT),
             required_when=when(present=True, shear_method="oem_nominal_weight"),
         ),
         Key("grade", "str", "Steel grade (E-75, X-95, G-105, S-135 ...).", default=""),
@@ -995,6 +1003,9 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
+            # API 5CT H-40 60 ksi, API 5DP E-75 100 ksi to V-150 160 ksi, 165 ksi grades
+            usual=(60e3 * PSI, 180e3 * PSI),
+            source="API 5DP grade",
         ),
         Key(
             "shear_method",
@@ -1013,6 +1024,9 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
+            # sigma A / sqrt(3): 2-3/8 in E-75 tubing about 330 kN, 5-1/2 in S-135 2,200 kN,
+            # heavy casing above 10,000 kN; a wireline or a small coiled tubing tens of kN
+            usual=(20e3, 15e6),
             required_when=when(present=True, shear_method="given"),
         ),
         Key(
@@ -1021,6 +1035,7 @@ DRILL_PIPE = ParameterSheet(
             "Shear strength over yield strength for tau_a (von Mises: 0.577).",
             default=1.0 / math.sqrt(3.0),
             valid=(0.3, 1.0),
+            usual=(0.5, 0.8),  # Tresca 0.5, von Mises 0.577; shear tests to about 0.8
         ),
         Key(
             "oem_c1",
@@ -1058,6 +1073,7 @@ DRILL_PIPE = ParameterSheet(
             "mm",
             default=0.0,
             valid=(0.0, None),
+            usual=(0.0, 0.1),  # a blade's lead is millimetres to centimetres
         ),
         # issue 13: Cameron EB 702 D (shear_method cameron_eb702d): C3 by ram type and grade
         Key(
@@ -1469,6 +1485,21 @@ FIT_KEYS = (
         "str",
         "Written by bopreport calibrate into calibrated.xlsx ('fitted to <runs> on <date>'): "
         "says that the Calibration rows' values in this workbook are fitted ones.",
+        default="",
+    ),
+    Key(
+        "calibration_fit",
+        "str",
+        "Written by bopreport calibrate: each fitted parameter with its value and standard "
+        "error in the unit entered ('Friction.coulomb_force = 20.1 kN +/- 0.3'); page 1 of "
+        "a build prints it.",
+        default="",
+    ),
+    Key(
+        "calibration_not_fitted",
+        "str",
+        "Written by bopreport calibrate: the Calibration rows the runs did not inform, left "
+        "at the workbook value (space-separated names); they are not calibrated.",
         default="",
     ),
 )
