@@ -18,8 +18,12 @@ import math
 from dataclasses import MISSING, dataclass, field
 from typing import Any, Literal, get_args
 
-# Choice lists, each defined once: the schema offers them (typing.get_args), the
-# dataclasses below are typed with them.
+# Choice lists: the schema offers them (typing.get_args), the dataclasses below are typed
+# with them. Where code gives each choice its meaning, that code holds the registry
+# (parameters imports no layer above it) and tests/test_registries.py ties the pair:
+# ShearMethod = hydraulics.shear_methods.SHEAR, GasModel = hydraulics.gas.GAS_LAWS,
+# StackType / Preventer / LimitQuantity = the limits' STACK_TYPES / PREVENTERS /
+# QUANTITIES, LimitSet = compliance.limits.LIMIT_SETS.
 StackType = Literal["surface", "subsea"]
 Preventer = Literal["ram", "annular"]
 RamType = Literal["shear", "blind_shear", "blind", "pipe", "vbr"]
@@ -29,12 +33,7 @@ VentLocation = Literal["reservoir", "sea"]
 FrictionModel = Literal["coulomb", "stribeck", "lugre"]
 DragModel = Literal["haider_levenspiel", "none"]
 ShearMethod = Literal[
-    "distortion_energy",
-    "tau_a",
-    "oem_nominal_weight",
-    "oem_dimensional",
-    "given",
-    "cameron_eb702d",  # issue 13: Cameron EB 702 D, C3 by ram type and grade
+    "distortion_energy", "tau_a", "oem_nominal_weight", "oem_dimensional", "given", "cameron_eb702d"
 ]
 SolverMethod = Literal["BDF", "Radau", "LSODA"]
 LineName = Literal["supply", "close", "open", "vent"]
@@ -42,7 +41,7 @@ ComponentRole = Literal["fitting", "spm_valve"]
 LimitQuantity = Literal["response_time", "closing_time"]
 LimitStackType = Literal[StackType, "any"]
 LimitPreventer = Literal[Preventer, "any"]
-# issue 13: which shipped limit rows a build checks (bopreport.compliance.limits.LIMIT_SETS)
+# which shipped limit rows a build checks (bopreport.compliance.limits.LIMIT_SETS)
 LimitSet = Literal["all", "us_ocs", "norsok", "api_latest"]
 FunctionKind = Literal["annular", "ram", "valve", "connector", "other"]
 
@@ -237,7 +236,7 @@ class DrillPipe:
     grade: str = ""
     yield_strength: float = si("Pa", 0.0)  # minimum yield
     tensile_strength: float | None = si("Pa", None)  # ultimate
-    shear_method: ShearMethod = "distortion_energy"  # see hydraulics.shear
+    shear_method: ShearMethod = "distortion_energy"  # hydraulics.shear_methods.SHEAR
     shear_strength_factor: float = si("-", 1.0 / math.sqrt(3.0))  # tau/sigma for "tau_a"
     oem_c1: float | None = si("-", None)
     oem_c2: float | None = si("-", None)
@@ -246,7 +245,7 @@ class DrillPipe:
     shear_rise_fraction: float = si("-", 0.15)  # penetration (x OD) at which the force peaks
     shear_sever_fraction: float = si("-", 0.35)  # penetration (x OD) at which the pipe is severed
     shear_force: float | None = si("N", None)  # peak shear force for shear_method "given"
-    # issue 13: the C3 row of shear_method "cameron_eb702d" (hydraulics.shear.eb702d_c3)
+    # the C3 row of shear_method "cameron_eb702d" (hydraulics.shear.eb702d_c3)
     oem_ram_type: str = ""  # the OEM's ram designation (ISR, SBR ...)
     shear_bulletin_revision: str = ""  # bulletin and revision of the constants
 

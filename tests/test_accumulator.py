@@ -20,7 +20,7 @@ from bopreport.compliance.accumulator import (
     usable_volume,
 )
 from bopreport.constants import P_ATM, PSI, US_GAL
-from bopreport.hydraulics.gas import GAS_MODELS, Bank, bank_from_supply
+from bopreport.hydraulics.gas import GAS_LAWS, Bank, bank_from_supply
 from bopreport.parameters import Supply
 
 GAL = US_GAL  # [m^3]
@@ -69,7 +69,7 @@ def test_adiabatic_usable_volume_hand_calculation():
     assert usable_volume(adiabatic, 1200.0 * PSI) / GAL == pytest.approx(30.770, abs=1e-3)
 
 
-@pytest.mark.parametrize("model", GAS_MODELS)
+@pytest.mark.parametrize("model", tuple(GAS_LAWS))
 def test_delivering_the_usable_volume_leaves_the_minimum_pressure(model):
     # Invariant: pressure_after_delivery inverts usable_volume for every gas model.
     b = bank(2000.0, 5000.0, model=model)

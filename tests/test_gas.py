@@ -12,7 +12,7 @@ from CoolProp.CoolProp import PropsSI
 
 from bopreport.compliance.accumulator import pressure_after_delivery
 from bopreport.constants import P_ATM, PSI
-from bopreport.hydraulics.gas import GAS_MODELS, Bank, BankCurve, polytropic_pressure
+from bopreport.hydraulics.gas import GAS_LAWS, Bank, BankCurve, polytropic_pressure
 from bopreport.parameters import GasModel
 from bopreport.workbook.schema import SUPPLY
 
@@ -111,7 +111,7 @@ def test_bad_inputs_raise():
         curve(P0, P1, V0, T, "vanderwaals")
 
 
-@pytest.mark.parametrize("model", GAS_MODELS)
+@pytest.mark.parametrize("model", tuple(GAS_LAWS))
 @pytest.mark.parametrize(("p0", "p1"), [(1000.0, 3000.0), (2000.0, 5000.0), (5000.0, 15000.0)])
 def test_ode_curve_agrees_with_the_sizing(model, p0, p1):
     # One bank, two uses: the ODE's curve (closed form or PCHIP through CoolProp nodes)
@@ -129,5 +129,5 @@ def test_ode_curve_agrees_with_the_sizing(model, p0, p1):
 
 def test_gas_models_are_the_workbook_choices():
     # One choice list (parameters.GasModel, which the schema reads); hydraulics may not
-    # import parameters, so gas.py keeps its own tuple and this test keeps them equal.
-    assert tuple(SUPPLY.key("gas_model").choices) == GAS_MODELS == get_args(GasModel)
+    # import parameters, so gas.py keeps the registry and this test keeps them equal.
+    assert tuple(SUPPLY.key("gas_model").choices) == tuple(GAS_LAWS) == get_args(GasModel)

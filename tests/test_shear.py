@@ -17,10 +17,10 @@ from bopreport.hydraulics.shear import (
     oem_dimensional_psi,
     oem_nominal_weight_pressure,
     oem_nominal_weight_psi,
-    peak_shear_force,
     shear_force_distortion_energy,
     shear_force_tau_a,
 )
+from bopreport.hydraulics.shear_methods import peak_shear_force
 from bopreport.parameters import DrillPipe
 
 OD, ID = 5.5, 4.778  # [in]

@@ -27,9 +27,9 @@ from bopreport.hydraulics.shear import (
     cameron_eb702d_pressure,
     cameron_eb702d_psi,
     oem_nominal_weight_psi,
-    peak_shear_force,
     shear_force_distortion_energy,
 )
+from bopreport.hydraulics.shear_methods import peak_shear_force
 from bopreport.outcome import SizingFunction
 from bopreport.parameters import DrillPipe, Well
 from bopreport.workbook.template import build_workbook, save_atomic

@@ -41,6 +41,7 @@ import dataclasses
 
 from bopreport.constants import P_ATM, PSI
 from bopreport.hydraulics.gas import (
+    GAS_LAWS,
     Bank,
     bank_from_supply,
     nitrogen_property,
@@ -65,8 +66,6 @@ PRECHARGE_MARGIN_SOURCE = (
 )
 
 SEQUENCES = ("close", "close_open_close")
-# Gas models every report sizes the bank with, beside the workbook's own gas_model.
-REPORTED_GAS_MODELS = ("isothermal", "adiabatic", "real")
 
 
 # --------------------------------------------------------------------------- state
@@ -92,7 +91,7 @@ def empty_pressure(bank: Bank) -> float:
     The precharge pressure for the isothermal models; lower for the adiabatic ones,
     whose gas has cooled on the way down.
     """
-    if bank.gas_model in ("isothermal", "real"):
+    if not bank.law.adiabatic:
         return bank.precharge_pressure
     return bank.gauge(bank.pressure_abs_at(bank.gas_volume))
 
@@ -221,7 +220,8 @@ def accumulator_checks(
     open_volume = opening.close_volume if opening is not None else None
     sequence = "close_open_close" if open_volume else "close"
     need = required_volume(max(closes), open_volume, sequence)
-    models = list(REPORTED_GAS_MODELS)
+    # the laws every report sizes the bank with (GasLaw.always_sized), and the workbook's
+    models = [name for name, law in GAS_LAWS.items() if law.always_sized]
     if sup.gas_model not in models:
         models.append(sup.gas_model)
     temperature = sup.precharge_temperature or params.fluid.temperature

@@ -10,7 +10,6 @@ the time is at or below the limit ("within 30 seconds").
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Iterable, Mapping, Sequence
 
@@ -20,13 +19,8 @@ from bopreport.compliance.requirement import (
     break_away_requirement,
     minimum_operating_available,
 )
-from bopreport.constants import INCH, LB_PER_FT, PSI
-from bopreport.hydraulics.shear import (
-    SHEAR_SOURCES,
-    eb702d_c3,
-    eb702d_weight,
-    peak_shear_force,
-)
+from bopreport.constants import INCH
+from bopreport.hydraulics.shear_methods import SHEAR
 from bopreport.outcome import (
     AccumulatorCheck,
     AccumulatorSizing,
@@ -35,7 +29,7 @@ from bopreport.outcome import (
     ShearMethodRow,
     Verdict,
 )
-from bopreport.parameters import DrillPipe, Limit, Parameters
+from bopreport.parameters import Limit, Parameters
 from bopreport.simulation.diagnostics import pressure_text
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING
@@ -155,79 +149,6 @@ def time_checks(
     return checks
 
 
-def _shear_methods(pipe: DrillPipe) -> dict[str, tuple[str, str]]:
-    """method -> (label, equation) of every shear method, as the report names them."""
-    strength = "tensile strength" if pipe.tensile_strength else "yield strength"
-    return {
-        "distortion_energy": ("Distortion energy", f"F = sigma A / sqrt(3), sigma = {strength}"),
-        "tau_a": (
-            "Shear stress x area",
-            f"F = tau A, tau = {pipe.shear_strength_factor:.3g} x yield",
-        ),
-        "oem_nominal_weight": (
-            "OEM nominal-weight method",
-            "P = (C3 w sigma_y + C2 p_w) / C1; F = P(p_w = 0) A_close",
-        ),
-        "oem_dimensional": (
-            "OEM dimensional method",
-            "P = (C3 sigma_y 2.92 (OD^2 - ID^2) + C2 p_w) / C1; F = P(p_w = 0) A_close",
-        ),
-        "given": ("Given shear force", "F as entered"),
-        "cameron_eb702d": (
-            "Cameron EB 702 D (nominal weight)",
-            "F = C3 w sigma_y; P_close = F / A_close + p_w / CR",
-        ),
-    }
-
-
-def _shear_constants(params: Parameters, method: str) -> str:
-    """The constants a shear method used, with the bulletin and revision they come from
-    (issue 13): what a reviewer checks against the OEM's sheet."""
-    pipe, cyl = params.drill_pipe, params.cylinder
-    if method == "cameron_eb702d":
-        e = eb702d_c3(pipe)
-        w = eb702d_weight(pipe) / LB_PER_FT
-        weight = (
-            f"w = {w:.4g} lb/ft"
-            if pipe.nominal_weight
-            else f"w' = 2.92 (OD^2 - ID^2) = {w:.4g} lb/ft (no nominal weight given)"
-        )
-        return (
-            f"C3 = {e.c3:g} ({e.ram_type or 'ram type not named'} {e.grade}; {e.edition}; "
-            f"{e.source}); {weight}, sigma_y = "
-            f"{pipe.yield_strength / PSI / 1e3:.4g} ksi, A_close = "
-            f"{cyl.close_area / INCH**2:.4g} in^2, CR = {cyl.closing_ratio:.3g}"
-        )
-    if method in ("oem_nominal_weight", "oem_dimensional"):
-        c = ", ".join(
-            f"{n} = {v:g}"
-            for n, v in (("C1", pipe.oem_c1), ("C2", pipe.oem_c2), ("C3", pipe.oem_c3))
-            if v is not None
-        )
-        return f"{c} (entered; {pipe.shear_bulletin_revision or 'bulletin not named'})"
-    if method == "tau_a":
-        return f"tau / sigma_y = {pipe.shear_strength_factor:.3g}"
-    if method == "distortion_energy":
-        sigma = pipe.tensile_strength or pipe.yield_strength
-        return f"1 / sqrt(3) = 0.577, sigma = {sigma / PSI / 1e3:.4g} ksi"
-    return ""
-
-
-def _method_force(params: Parameters, method: str) -> float | None:
-    """Peak shear force [N] by ``method``, None when the data lack its inputs (C1-C3, w, F).
-
-    The same function the model uses, once per method.
-    """
-    try:
-        return peak_shear_force(
-            dataclasses.replace(params.drill_pipe, shear_method=method),
-            params.cylinder.close_area,
-            params.well.well_pressure,
-        )
-    except ValueError:
-        return None
-
-
 def shear_check(params: Parameters, simulated: Result | None = None) -> ShearCheck | None:
     """Peak shear force of every method the data allow, side by side, and the verdict on
     the shear scenario ``simulated`` (its quasi-static credit, or why it did not shear)."""
@@ -237,24 +158,25 @@ def shear_check(params: Parameters, simulated: Result | None = None) -> ShearChe
     available = available_pressure(params)
     mop = minimum_operating_available(params)
     rows = []
-    for method, (label, equation) in _shear_methods(pipe).items():
-        force = _method_force(params, method)
-        if force is None:
-            continue
+    for method in SHEAR.values():  # the same force the model uses, once per method
+        try:
+            force = method.force(pipe, params.cylinder.close_area)
+        except ValueError:
+            continue  # the data lack this method's inputs (C1-C3, w, F)
         needed = break_away_requirement(params, force)
         rows.append(
             ShearMethodRow(
-                method=method,
-                label=label,
-                equation=equation,
-                source=SHEAR_SOURCES.get(method, ""),
+                method=method.name,
+                label=method.label,
+                equation=method.equation_for(pipe),
+                source=method.summary,
                 force=force,
                 close_pressure=force / params.cylinder.close_area,
                 regulator_pressure_needed=needed,
                 reaches_at_regulator=available >= needed,
                 reaches_at_minimum_operating=None if mop is None else mop >= needed,
-                selected=method == pipe.shear_method,
-                constants=_shear_constants(params, method),
+                selected=method.name == pipe.shear_method,
+                constants=method.constants(pipe, params.cylinder),
             )
         )
     od_in, id_in = pipe.outer_diameter / INCH, pipe.inner_diameter / INCH

@@ -9,7 +9,7 @@ loads and the flow it is evaluated at, and the pressure it is compared with.
 from __future__ import annotations
 
 from bopreport.compliance.limits import DEFAULT_LIMIT
-from bopreport.hydraulics.shear import peak_shear_force
+from bopreport.hydraulics.shear_methods import peak_shear_force
 from bopreport.parameters import Parameters
 from bopreport.simulation.requirement import (
     PressureTerm,

@@ -3,8 +3,9 @@
 ``friction``      Darcy factor: 64/Re, Colebrook (explicit, Newton-refined), C1 blend
 ``fittings``      minor losses
 ``drag``          Haider-Levenspiel drag coefficient and a drag force smooth at v = 0
-``gas``           nitrogen: polytropic and real-gas (CoolProp) bank pressure curve
-``shear``         peak shear force (distortion energy, tau A, OEM) and its profile
+``gas``           nitrogen: the gas laws (``GAS_LAWS``) and the bank pressure curve
+``shear``         peak shear force laws (distortion energy, tau A, OEM) and the profile
+``shear_methods`` the shear methods, one record each (``SHEAR``), and their dispatch
 ``hydrostatics``  hydrostatic heads
 ``aeration``      bulk modulus of a liquid with entrained air
 ``correlation``   the record (name, source, validity range) each module declares
@@ -24,9 +25,11 @@ from bopreport.hydraulics.friction import (
 )
 from bopreport.hydraulics.gas import BankCurve, polytropic_pressure
 from bopreport.hydraulics.hydrostatics import hydrostatic_pressure, sea_pressure
-from bopreport.hydraulics.shear import ShearProfile, peak_shear_force
+from bopreport.hydraulics.shear import ShearProfile
+from bopreport.hydraulics.shear_methods import SHEAR, peak_shear_force
 
 __all__ = [
+    "SHEAR",
     "BankCurve",
     "Haider_Levenspiel",
     "ShearProfile",

@@ -4,14 +4,11 @@ A bank of ``N`` bottles of nominal gas volume ``V_b`` is precharged with nitroge
 alone to ``p0`` (filling ``V0 = N V_b``), then pumped up with fluid to the charge
 pressure ``p1`` at the same temperature (slow, isothermal), leaving the gas volume
 ``V1``. During a function the gas expands as fluid ``V_d`` leaves the bank,
-``V = V1 + V_d``, according to the gas model:
-
-=================  ==========================================================
-``isothermal``     ideal gas, p V = const (Boyle)
-``adiabatic``      ideal gas, p V^n = const, n = 1.4 (or ``polytropic_exponent``)
-``real``           real nitrogen, isothermal: p = p(rho, T), rho = m / V
-``real_adiabatic`` real nitrogen, isentropic: p = p(rho, s1), s1 = s(p1, T)
-=================  ==========================================================
+``V = V1 + V_d``, according to the gas law ``Supply.gas_model``, one :class:`GasLaw`
+record each in :data:`GAS_LAWS` (ideal or real nitrogen; isothermal or adiabatic
+discharge): ideal isothermal p V = const (Boyle); ideal adiabatic p V^n = const,
+n = 1.4 (or ``polytropic_exponent``); real isothermal p = p(rho, T), rho = m / V; real
+isentropic p = p(rho, s1), s1 = s(p1, T).
 
 :class:`Bank` defines that state once (precharge, gas mass, charge, the discharge law)
 with exact CoolProp calls; the accumulator sizing (``bopreport.compliance.accumulator``)
@@ -40,28 +37,82 @@ from bopreport.hydraulics.correlation import Correlation
 from bopreport.hydraulics.scalar import bank_gas_pressure_abs, bank_pressure
 
 NITROGEN_GAMMA = 1.4  # ratio of specific heats of nitrogen as an ideal diatomic gas [-]
-# The choices of Supply.gas_model; the workbook schema offers the same list (a test holds it).
-GAS_MODELS = ("isothermal", "adiabatic", "real", "real_adiabatic")
-
-# The records of the bank's gas laws, by Supply.gas_model (the model lists the one it uses).
-_SPAN = "Span, R. et al. (2000), J. Phys. Chem. Ref. Data 29(6) 1361-1433"
-GAS_MODEL = {
-    "isothermal": Correlation(
-        "Boyle", "Nitrogen, ideal gas, isothermal: p V = const (Boyle)", "Thesis eq. 46"
-    ),
-    "adiabatic": Correlation(
-        "polytropic",
-        "Nitrogen, ideal gas, polytropic: p V^n = const (n: Supply.polytropic_exponent, 1.4)",
-        "Thesis eq. 46",
-    ),
-    "real": Correlation(
-        "Span_2000_isothermal", "Nitrogen, real gas, isothermal, CoolProp HEOS", _SPAN
-    ),
-    "real_adiabatic": Correlation(
-        "Span_2000_isentropic", "Nitrogen, real gas, isentropic, CoolProp HEOS", _SPAN
-    ),
-}
 _FLUID = "Nitrogen"  # CoolProp name; HEOS equation of state (Span et al. 2000)
+
+
+@dataclass(frozen=True)
+class GasLaw:
+    """One gas law of the bank (a ``Supply.gas_model`` choice): what it is and where from.
+
+    The two flags and the fluid are the whole of its behaviour: :class:`Bank` evaluates
+    an ideal (polytropic) or a real-nitrogen (CoolProp ``fluid``) state, and an
+    isothermal or an adiabatic (polytropic n > 1 for the ideal gas, isentropic for the
+    real one) discharge; the ODE's :class:`BankCurve` follows the bank (closed form or a
+    fit through its exact points).
+    """
+
+    name: str  # the Supply.gas_model choice
+    label: str  # short words for tables ("ideal gas, isothermal")
+    record: str  # the correlation's name (Author_Year style where there is one)
+    description: str
+    source: str
+    real_gas: bool  # real nitrogen (CoolProp, ``fluid``), else ideal gas
+    adiabatic: bool  # discharge without heat exchange, else at the bank temperature
+    # the accumulator check sizes the bank with this law in every report, beside the
+    # workbook's own gas_model
+    always_sized: bool = True
+    # the CoolProp fluid of a real-gas law ("backend::name"; the bare name is HEOS)
+    fluid: str = _FLUID
+
+    @property
+    def correlation(self) -> Correlation:
+        """The record the model lists in ``Result.correlations`` when the law is used."""
+        return Correlation(self.record, self.description, self.source)
+
+
+_SPAN = "Span, R. et al. (2000), J. Phys. Chem. Ref. Data 29(6) 1361-1433"
+GAS_LAWS: dict[str, GasLaw] = {
+    g.name: g
+    for g in (
+        GasLaw(
+            "isothermal",
+            "ideal gas, isothermal",
+            "Boyle",
+            "Nitrogen, ideal gas, isothermal: p V = const (Boyle)",
+            "Thesis eq. 46",
+            real_gas=False,
+            adiabatic=False,
+        ),
+        GasLaw(
+            "adiabatic",
+            "ideal gas, adiabatic",
+            "polytropic",
+            "Nitrogen, ideal gas, polytropic: p V^n = const (n: Supply.polytropic_exponent, 1.4)",
+            "Thesis eq. 46",
+            real_gas=False,
+            adiabatic=True,
+        ),
+        GasLaw(
+            "real",
+            "real N2, isothermal",
+            "Span_2000_isothermal",
+            "Nitrogen, real gas, isothermal, CoolProp HEOS",
+            _SPAN,
+            real_gas=True,
+            adiabatic=False,
+        ),
+        GasLaw(
+            "real_adiabatic",
+            "real N2, isentropic",
+            "Span_2000_isentropic",
+            "Nitrogen, real gas, isentropic, CoolProp HEOS",
+            _SPAN,
+            real_gas=True,
+            adiabatic=True,
+            always_sized=False,  # sized only when the workbook chooses it
+        ),
+    )
+}
 EXHAUST_WIDTH = 0.01  # fraction of V0 over which an emptied bank's pressure collapses [-]
 
 
@@ -96,8 +147,11 @@ def to_gauge(p_abs: float, atmospheric_pressure: float = P_ATM) -> float:
     return p_abs - atmospheric_pressure
 
 
-def nitrogen_property(output: str, name1: str, value1: float, name2: str, value2: float) -> float:
-    """One real-nitrogen property from two others, CoolProp HEOS (SI units, absolute p).
+def nitrogen_property(
+    output: str, name1: str, value1: float, name2: str, value2: float, fluid: str = _FLUID
+) -> float:
+    """One real-nitrogen property from two others, CoolProp HEOS unless ``fluid`` names
+    another equation of state (SI units, absolute p).
 
     Raises ValueError naming the state when CoolProp has no finite answer.
     """
@@ -105,7 +159,7 @@ def nitrogen_property(output: str, name1: str, value1: float, name2: str, value2
     from CoolProp.CoolProp import PropsSI
 
     try:
-        result = PropsSI(output, name1, value1, name2, value2, _FLUID)
+        result = PropsSI(output, name1, value1, name2, value2, fluid)
     except ValueError as exc:  # CoolProp reports out-of-range states as ValueError
         raise ValueError(
             f"nitrogen properties unavailable at {name1}={value1:.6g}, {name2}={value2:.6g}: {exc}"
@@ -127,7 +181,7 @@ class Bank:
     gas_volume : total nominal gas volume at precharge, bottle volume x count [m^3]
         (an "11 gal" bladder bottle holds 10 gal of gas)
     temperature : gas temperature at precharge and at charge [K]
-    gas_model : one of :data:`GAS_MODELS`
+    gas_model : a :data:`GAS_LAWS` name
     polytropic_exponent : n for ``adiabatic`` [-]; default :data:`NITROGEN_GAMMA`
     atmospheric_pressure : gauge reference [Pa]
     """
@@ -141,8 +195,8 @@ class Bank:
     atmospheric_pressure: float = P_ATM
 
     def __post_init__(self) -> None:
-        if self.gas_model not in GAS_MODELS:
-            raise ValueError(f"gas_model {self.gas_model!r} must be one of {', '.join(GAS_MODELS)}")
+        if self.gas_model not in GAS_LAWS:
+            raise ValueError(f"gas_model {self.gas_model!r} must be one of {', '.join(GAS_LAWS)}")
         if not (self.gas_volume > 0.0 and math.isfinite(self.gas_volume)):
             raise ValueError(f"gas_volume {self.gas_volume!r} m^3 must be positive")
         if not self.temperature > 0.0:
@@ -167,15 +221,27 @@ class Bank:
         return to_gauge(p_abs, self.atmospheric_pressure)
 
     @property
+    def law(self) -> GasLaw:
+        """The :class:`GasLaw` record of ``gas_model``."""
+        return GAS_LAWS[self.gas_model]
+
+    def gas_property(
+        self, output: str, name1: str, value1: float, name2: str, value2: float
+    ) -> float:
+        """One property of this law's real gas (:func:`nitrogen_property` with its fluid)."""
+        return nitrogen_property(output, name1, value1, name2, value2, self.law.fluid)
+
+    @property
     def exponent(self) -> float:
-        """Polytropic exponent of the discharge for the ideal-gas models [-]."""
-        if self.gas_model == "isothermal":
+        """Polytropic exponent of the discharge for the ideal-gas models [-] (1 for the
+        isothermal ideal gas; the real-gas laws do not use it)."""
+        if not (self.law.adiabatic or self.law.real_gas):
             return 1.0
         return NITROGEN_GAMMA if self.polytropic_exponent is None else self.polytropic_exponent
 
     @property
     def is_real_gas(self) -> bool:
-        return self.gas_model in ("real", "real_adiabatic")
+        return self.law.real_gas
 
     @property
     def charge_pressure_abs(self) -> float:
@@ -185,7 +251,7 @@ class Bank:
     @cached_property
     def gas_mass(self) -> float:
         """Nitrogen mass [kg], real-gas density at the precharge state (real-gas models)."""
-        return self.gas_volume * nitrogen_property(
+        return self.gas_volume * self.gas_property(
             "Dmass", "P", self.absolute(self.precharge_pressure), "T", self.temperature
         )
 
@@ -193,14 +259,14 @@ class Bank:
     def charge_gas_volume(self) -> float:
         """Gas volume at charge pressure, V1 [m^3] (the precharge -> charge step is isothermal)."""
         if self.is_real_gas:
-            rho = nitrogen_property("Dmass", "P", self.charge_pressure_abs, "T", self.temperature)
+            rho = self.gas_property("Dmass", "P", self.charge_pressure_abs, "T", self.temperature)
             return self.gas_mass / rho
         return self.gas_volume * self.absolute(self.precharge_pressure) / self.charge_pressure_abs
 
     @cached_property
     def charge_entropy(self) -> float:
         """Specific entropy of the charged gas [J/kg/K] (the real_adiabatic discharge keeps it)."""
-        return nitrogen_property("Smass", "P", self.charge_pressure_abs, "T", self.temperature)
+        return self.gas_property("Smass", "P", self.charge_pressure_abs, "T", self.temperature)
 
     @property
     def stored_volume(self) -> float:
@@ -215,20 +281,20 @@ class Bank:
                 V, self.charge_pressure_abs, self.charge_gas_volume, self.exponent
             )
         rho = self.gas_mass / V
-        if self.gas_model == "real":
-            return nitrogen_property("P", "Dmass", rho, "T", self.temperature)
-        return nitrogen_property("P", "Dmass", rho, "Smass", self.charge_entropy)
+        if not self.law.adiabatic:
+            return self.gas_property("P", "Dmass", rho, "T", self.temperature)
+        return self.gas_property("P", "Dmass", rho, "Smass", self.charge_entropy)
 
     def volume_at(self, p_abs: float) -> float:
         """Gas volume [m^3] at absolute pressure ``p_abs`` [Pa] on the discharge (uncapped)."""
-        if self.gas_model == "isothermal":
-            return self.gas_volume * self.absolute(self.precharge_pressure) / p_abs
-        if self.gas_model == "adiabatic":
+        if not self.law.real_gas:
+            if not self.law.adiabatic:
+                return self.gas_volume * self.absolute(self.precharge_pressure) / p_abs
             ratio = self.charge_pressure_abs / p_abs
             return self.charge_gas_volume * ratio ** (1.0 / self.exponent)
-        if self.gas_model == "real":
-            return self.gas_mass / nitrogen_property("Dmass", "P", p_abs, "T", self.temperature)
-        return self.gas_mass / nitrogen_property("Dmass", "P", p_abs, "Smass", self.charge_entropy)
+        if not self.law.adiabatic:
+            return self.gas_mass / self.gas_property("Dmass", "P", p_abs, "T", self.temperature)
+        return self.gas_mass / self.gas_property("Dmass", "P", p_abs, "Smass", self.charge_entropy)
 
 
 class BankSupply(Protocol):

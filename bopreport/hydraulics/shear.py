@@ -1,23 +1,11 @@
-"""Peak force to shear a tubular, and the force-penetration profile the ram meets.
+"""Peak force to shear a tubular by each law, and the force-penetration profile the ram meets.
 
-Methods (``DrillPipe.shear_method``):
-
-=======================  ===================================================  ==========
-``distortion_energy``    F = sigma A / sqrt(3), sigma = tensile strength if     MODEL.md 2
-                         given, else minimum yield (von Mises shear yield)
-``tau_a``                F = tau A, tau = shear_strength_factor x yield         thesis eq. 50
-``oem_nominal_weight``   P = (C3 w sigma_y + C2 p_w) / C1                      thesis eq. 51-52
-``oem_dimensional``      P = (C3 sigma_y 2.92 (OD^2 - ID^2) + C2 p_w) / C1     thesis eq. 53-54
-``given``                F = DrillPipe.shear_force (an OEM or test figure)     input
-``cameron_eb702d``       F = C3 w sigma_y, C3 by ram type and grade             EB 702 D
-=======================  ===================================================  ==========
-
-The OEM forms (the Cameron-type formula quoted by Tulimilli et al. 2014) give a
-*closing pressure* in psi from w in lb/ft, sigma_y in psi, OD/ID in inches and the
-wellbore pressure p_w in psi, with C1, C2, C3 from the OEM bulletin. The force they
-imply on the ram is the pressure times the closing area *without* the C2 p_w term:
-the simulation applies the wellbore pressure on the operating rod itself
-(p_well A_rod), so keeping C2 p_w in the shear force would count it twice.
+The laws: distortion energy (von Mises), tau A (thesis eq. 50), the OEM nominal-weight
+and dimensional forms (thesis eq. 51-54), Cameron EB 702 D with its C3 table, and the
+West 2004 regression (an estimate, not a method). Which of them a pipe uses, with the
+label, equation, inputs and constants the tool shows, is the method's record in
+:mod:`bopreport.hydraulics.shear_methods` (``SHEAR``); the OEM forms' pressure-to-force
+step (C2 p_w left out) is explained there.
 """
 
 from __future__ import annotations
@@ -28,38 +16,6 @@ from dataclasses import dataclass
 from bopreport.constants import INCH, LB_PER_FT, LBF, PSI
 from bopreport.hydraulics.correlation import Correlation
 from bopreport.hydraulics.scalar import shear_force, shear_max_ahead
-
-SHEAR_METHODS = (
-    "distortion_energy",
-    "tau_a",
-    "oem_nominal_weight",
-    "oem_dimensional",
-    "given",
-    "cameron_eb702d",
-)
-SHEAR_SOURCES = {
-    "distortion_energy": "distortion energy (von Mises): F = sigma A / sqrt(3)",
-    "tau_a": "shear stress times area: F = tau A (thesis eq. 50)",
-    "oem_nominal_weight": "OEM nominal-weight method: P = (C3 w sigma_y + C2 p_w) / C1 "
-    "(thesis eq. 51-52; Tulimilli et al. 2014)",
-    "oem_dimensional": "OEM dimensional method: P = (C3 sigma_y 2.92 (OD^2 - ID^2) + C2 p_w) "
-    "/ C1 (thesis eq. 53-54; Tulimilli et al. 2014)",
-    "given": "peak shear force given as input",
-    "cameron_eb702d": "Cameron Engineering Bulletin EB 702 D, nominal-weight method",
-}
-_SHEAR_REFERENCES = {
-    "distortion_energy": "von Mises shear yield (distortion-energy criterion); MODEL.md section 2",
-    "tau_a": "Thesis eq. 50",
-    "oem_nominal_weight": "Thesis eq. 51-52; Tulimilli, B. R. et al. (2014)",
-    "oem_dimensional": "Thesis eq. 53-54; Tulimilli, B. R. et al. (2014)",
-    "given": "input (DrillPipe.shear_force)",
-    "cameron_eb702d": "Cameron Engineering Bulletin EB 702 D, as a public shear verification "
-    "package for a Cameron U 13-5/8 in ISR applies it (secondary)",
-}
-SHEAR_CORRELATIONS = {
-    m: Correlation(f"shear_{m}", "Peak shear force: " + SHEAR_SOURCES[m], _SHEAR_REFERENCES[m])
-    for m in SHEAR_METHODS
-}
 
 
 def shear_force_distortion_energy(area: float, strength: float) -> float:
@@ -163,63 +119,6 @@ def oem_dimensional_pressure(
     )
 
 
-def peak_shear_force(pipe, close_area: float, well_pressure: float = 0.0) -> float:
-    """Peak force the ram must exert on the pipe [N], by ``pipe.shear_method``.
-
-    Parameters
-    ----------
-    pipe : bopreport.parameters.DrillPipe
-    close_area : float
-        Area the close-chamber pressure acts on [m^2]; converts the OEM pressures to a
-        force on the ram
-    well_pressure : float
-        Bore pressure [Pa]; enters the OEM formulas only through C2 p_w, which is
-        excluded from the force (see the module docstring), so it does not change F
-
-    Raises
-    ------
-    ValueError
-        Unknown method or missing inputs.
-    """
-    method = pipe.shear_method
-    if method == "distortion_energy":
-        sigma = pipe.tensile_strength if pipe.tensile_strength else pipe.yield_strength
-        return shear_force_distortion_energy(pipe.area, sigma)
-    if method == "tau_a":
-        return shear_force_tau_a(pipe.area, pipe.yield_strength, pipe.shear_strength_factor)
-    if method in ("oem_nominal_weight", "oem_dimensional"):
-        if pipe.oem_c1 is None or pipe.oem_c3 is None:
-            raise ValueError(f"shear_method {method} needs oem_c1 and oem_c3")
-        if method == "oem_nominal_weight":
-            if not pipe.nominal_weight > 0.0:
-                raise ValueError("shear_method oem_nominal_weight needs nominal_weight")
-            p = oem_nominal_weight_pressure(
-                pipe.nominal_weight, pipe.yield_strength, 0.0, pipe.oem_c1, 0.0, pipe.oem_c3
-            )
-        else:
-            p = oem_dimensional_pressure(
-                pipe.outer_diameter,
-                pipe.inner_diameter,
-                pipe.yield_strength,
-                0.0,
-                pipe.oem_c1,
-                0.0,
-                pipe.oem_c3,
-            )
-        return p * close_area
-    if method == "cameron_eb702d":
-        try:
-            entry = eb702d_c3(pipe)
-        except KeyError as exc:
-            raise ValueError(exc.args[0]) from None
-        return cameron_eb702d_force(eb702d_weight(pipe), pipe.yield_strength, entry.c3)
-    if method == "given":
-        if pipe.shear_force is None or not pipe.shear_force > 0.0:
-            raise ValueError("shear_method given needs a positive shear_force")
-        return pipe.shear_force
-    raise ValueError(f"unknown shear_method {method!r}; one of {', '.join(SHEAR_METHODS)}")
-
-
 class ShearProfile:
     r"""Force the pipe opposes to the ram as a function of ram position x.
 
@@ -256,7 +155,7 @@ class ShearProfile:
         return shear_max_ahead(x, self.x_contact, self.peak, self.rise, self.sever)
 
 
-# --------------------------------------------------------------------------- issue 13
+# --------------------------------------------------------------------------- EB 702 D
 # Cameron's nominal-weight method as its engineering bulletin EB 702 D states it, with the
 # C3 constant looked up by ram type and grade and the bulletin revision recorded.
 #
@@ -271,7 +170,7 @@ class ShearProfile:
 #
 # The West Engineering Services regression (Shear Ram Capabilities Study for MMS, 2004) is
 # offered as a secondary estimate, :func:`west_2004_shear_force`, in the one yield band
-# whose constants a public source gives (docs/standards.md); not as a shear_method.
+# whose constants a public source gives; not as a shear_method (docs/standards.md says why).
 
 CAMERON_EB702D = Correlation(
     "Cameron_EB702D",

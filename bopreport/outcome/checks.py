@@ -141,7 +141,7 @@ class ClosingCurve:
 
 @dataclass(frozen=True)
 class ShearMethodRow:
-    method: str  # a hydraulics.shear.SHEAR_METHODS name
+    method: str  # a hydraulics.shear_methods.SHEAR name
     label: str
     equation: str
     source: str

@@ -50,7 +50,7 @@ from bopreport.hydraulics.correlation import Correlation, Range
 from bopreport.hydraulics.drag import HAIDER_LEVENSPIEL, drag_force, equivalent_length
 from bopreport.hydraulics.fittings import MINOR_LOSS
 from bopreport.hydraulics.friction import COLEBROOK, HAGEN_POISEUILLE, smoothstep
-from bopreport.hydraulics.gas import GAS_MODEL, BankCurve, bank_curve_from_supply
+from bopreport.hydraulics.gas import GAS_LAWS, BankCurve, bank_curve_from_supply
 from bopreport.hydraulics.scalar import (  # the laws, written once (the kernel compiles them)
     coulomb_friction,
     end_stops,
@@ -58,7 +58,8 @@ from bopreport.hydraulics.scalar import (  # the laws, written once (the kernel 
     regulator_outlet,
     stribeck_friction,
 )
-from bopreport.hydraulics.shear import SHEAR_CORRELATIONS, ShearProfile, peak_shear_force
+from bopreport.hydraulics.shear import ShearProfile
+from bopreport.hydraulics.shear_methods import SHEAR, peak_shear_force
 from bopreport.parameters import Parameters
 from bopreport.simulation.lines import LINE_IMPEDANCE, Lines, face_impedance
 from bopreport.simulation.requirement import ambient_pressures, break_away_force
@@ -291,9 +292,9 @@ class Model:
         if self.air > 0.0:
             out.append(MERRITT)
         if self.shear is not None:
-            out.append(SHEAR_CORRELATIONS[self.params.drill_pipe.shear_method])
+            out.append(SHEAR[self.params.drill_pipe.shear_method].correlation)
         if self.bank is not None:
-            out.append(GAS_MODEL[self.params.supply.gas_model])
+            out.append(GAS_LAWS[self.params.supply.gas_model].correlation)
         return tuple(out)
 
     # ------------------------------------------------------------------ layout

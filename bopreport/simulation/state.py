@@ -44,7 +44,7 @@ from typing import Protocol
 import numpy as np
 
 from bopreport.hydraulics.aeration import compliance_integral
-from bopreport.hydraulics.gas import BankCurve, nitrogen_property
+from bopreport.hydraulics.gas import BankCurve
 
 
 @dataclass(frozen=True)
@@ -218,8 +218,8 @@ def bank_state(curve: BankCurve, fluid_drawn: float) -> BankState:
     """
     bank = curve.bank
     V = min(max(curve.V1 + fluid_drawn, 0.05 * curve.V1), curve.V0)
-    if bank.gas_model == "real_adiabatic":
-        T = nitrogen_property("T", "Dmass", bank.gas_mass / V, "Smass", bank.charge_entropy)
+    if bank.law.real_gas and bank.law.adiabatic:
+        T = bank.gas_property("T", "Dmass", bank.gas_mass / V, "Smass", bank.charge_entropy)
     elif bank.is_real_gas:
         T = bank.temperature
     else:

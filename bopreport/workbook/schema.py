@@ -19,6 +19,7 @@ from typing import get_args
 
 from bopreport import parameters as P
 from bopreport.constants import INCH, PSI, US_GAL
+from bopreport.hydraulics.shear_methods import required_by
 from bopreport.units import SI_DISPLAY, is_unit_of, quantity_text
 
 REQUIRED = object()  # sentinel: no default, the value must be given
@@ -73,7 +74,13 @@ def when(hint: str = "", **conditions: object) -> When:
 # Conditions shared by several keys.
 ACCUMULATOR = when(supply_mode="accumulator")  # the bank: Supply.missing_bank_inputs
 PIPE = when(present=True)
-OEM_METHODS = ("oem_nominal_weight", "oem_dimensional")
+
+
+def method_needs(key: str) -> When | None:
+    """DrillPipe ``key`` is required when a shear method whose record needs it is chosen
+    (``ShearMethod.required`` in hydraulics.shear_methods); None when no method needs it."""
+    methods = required_by(key)
+    return when(present=True, shear_method=methods) if methods else None
 
 
 @dataclass(frozen=True)
@@ -909,7 +916,7 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
-            required_when=when(present=True, shear_method="oem_nominal_weight"),
+            required_when=method_needs("nominal_weight"),
         ),
         Key("grade", "str", "Steel grade (E-75, X-95, G-105, S-135 ...).", default=""),
         Key(
@@ -952,7 +959,7 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
-            required_when=when(present=True, shear_method="given"),
+            required_when=method_needs("shear_force"),
         ),
         Key(
             "shear_strength_factor",
@@ -968,7 +975,7 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
-            required_when=when(present=True, shear_method=OEM_METHODS),
+            required_when=method_needs("oem_c1"),
         ),
         Key(
             "oem_c2",
@@ -976,7 +983,7 @@ DRILL_PIPE = ParameterSheet(
             "OEM constant C2 (wellbore pressure term).",
             default=None,
             valid=(0.0, None),
-            required_when=when(present=True, shear_method=OEM_METHODS),
+            required_when=method_needs("oem_c2"),
         ),
         Key(
             "oem_c3",
@@ -987,7 +994,7 @@ DRILL_PIPE = ParameterSheet(
             default=None,
             valid=POS,
             open_low=True,
-            required_when=when(present=True, shear_method=OEM_METHODS),
+            required_when=method_needs("oem_c3"),
         ),
         Key(
             "contact_offset",
@@ -998,7 +1005,7 @@ DRILL_PIPE = ParameterSheet(
             default=0.0,
             valid=(0.0, None),
         ),
-        # issue 13: Cameron EB 702 D (shear_method cameron_eb702d): C3 by ram type and grade
+        # Cameron EB 702 D (shear_method cameron_eb702d): C3 by ram type and grade
         Key(
             "oem_ram_type",
             "str",
