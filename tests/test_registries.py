@@ -9,8 +9,8 @@ refused by the workbook, or accepted and then unknown to the model.
 
 Expected values are the registries themselves (equality of the two lists), hand
 calculations from the thesis pipe (5-1/2 in 21.9 ppf S-135, tests/test_shear.py), and
-the physics of the gas laws (an adiabatic discharge ends colder, so at a lower
-pressure, than the isothermal one from the same charge).
+the physics of the gas laws (an isothermal discharge back to the precharge volume is
+back at the precharge pressure; an adiabatic one has cooled, so it is below).
 """
 
 from __future__ import annotations
@@ -207,15 +207,14 @@ def test_gas_law_flags_are_its_physics(name):
     assert bank.law is law and bank.is_real_gas == law.real_gas
     if not law.real_gas:
         assert bank.exponent == (NITROGEN_GAMMA if law.adiabatic else 1.0)
-    # the isothermal sibling (same gas): from the same charge, an adiabatic expansion
-    # cools the gas, so at the same gas volume its pressure is lower
-    sibling = next(g for g in GAS_LAWS.values() if g.real_gas == law.real_gas and not g.adiabatic)
-    iso = Bank(p0, p1, v0, t, sibling.name)
-    v = 0.5 * (iso.charge_gas_volume + v0)
+    # Back at the precharge volume V0: an isothermal discharge is back at the precharge
+    # state (same gas, volume and temperature), so at p0; an adiabatic one has cooled the
+    # gas on the way, so it is below p0 (for nitrogen from 3000 psi, well below).
+    p_at_v0 = bank.gauge(bank.pressure_abs_at(v0))
     if law.adiabatic:
-        assert bank.pressure_abs_at(v) < 0.99 * iso.pressure_abs_at(v)
+        assert p_at_v0 < 0.9 * p0
     else:
-        assert bank.pressure_abs_at(v) == iso.pressure_abs_at(v)
+        assert p_at_v0 == pytest.approx(p0, rel=1e-9)
 
 
 # --------------------------------------------------------------------------- limits
