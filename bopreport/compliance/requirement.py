@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from bopreport.compliance.limits import DEFAULT_LIMIT
 from bopreport.constants import PSI, SEAL_REFERENCE_PRESSURE
-from bopreport.hydraulics.shear import peak_shear_force
+from bopreport.hydraulics.shear_methods import peak_shear_force
 from bopreport.parameters import Parameters
 from bopreport.simulation.requirement import (
     PressureTerm,

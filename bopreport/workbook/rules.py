@@ -17,7 +17,7 @@ from typing import Any
 from bopreport import parameters as P
 from bopreport.constants import INCH, LB_PER_FT, P_ATM, PSI, G
 from bopreport.errors import Issue
-from bopreport.hydraulics.shear import peak_shear_force
+from bopreport.hydraulics.shear_methods import peak_shear_force
 from bopreport.workbook import oem
 from bopreport.workbook import schema as S
 from bopreport.workbook.build import fields_from
