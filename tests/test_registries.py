@@ -52,6 +52,12 @@ CHOICE_LITERALS = {
     ("Limits", "quantity"): P.LimitQuantity,
     ("Functions", "kind"): P.FunctionKind,
     ("Uncertainty", "distribution"): P.Distribution,
+    ("Banks", "kind"): P.BankKind,
+    ("Banks", "location"): P.BankLocation,
+    ("Banks", "gas_model"): P.GasModel,
+    ("Sequences", "action"): P.StepAction,
+    ("Sequences", "start"): P.StepStart,
+    ("Sequences", "until"): P.StepUntil,
 }
 
 
