@@ -360,14 +360,22 @@ class Model:
         return self.s_min + (1.0 - self.s_min) * w
 
     def _initial_state(self) -> None:
+        self.y0 = self.rest_vector(0.0)
+
+    def rest_vector(self, delivered: float) -> np.ndarray:
+        """The state vector at rest before the command, the source having delivered
+        ``delivered`` [m^3] already (0: a fresh bank; a shared bank that earlier steps
+        of a sequence drew on: their total, so the supply line holds the regulator's
+        outlet pressure at that bank state)."""
         y = np.zeros(self.n)
-        _, pR0 = self.static_pressures(0.0)
+        y[self.iVs] = delivered
+        _, pR0 = self.static_pressures(delivered)
         # Before the command both function lines are vented: both chambers at the
         # vent's static pressure; the supply line holds the source pressure up to the
         # closed SPM valve.
         p_chamber = pR0
         y[2] = y[3] = p_chamber
-        p_src0, _ = self.source_pressure(0.0)
+        p_src0, _ = self.source_pressure(delivered)
         p_vented = self.p_vent + self.rhog * self.dz_d  # at the SPM valve, vented through it
         if self.ipU >= 0:
             # the supply's half of U at the source pressure, the pressurised line's half
@@ -385,7 +393,7 @@ class Model:
             pen = math.sqrt(2.0 * d * q) if q <= 0.5 * d else q + 0.5 * d
             x0 = -pen if self.closing else self.S + pen
         y[0] = x0
-        self.y0 = y
+        return y
 
     def pressure_force(self, pC: float, pO: float) -> float:
         """Hydraulic and ambient force on piston and tail rod toward closing [N]."""

@@ -126,6 +126,18 @@ class State:
             z=s[model.iz] if model.iz >= 0 else None,
         )
 
+    @classmethod
+    def at_rest(cls, model: RestSlots, delivered: float = 0.0) -> State:
+        """Rest of ``model``'s function before its command, on a source that has
+        already delivered ``delivered`` [m^3]: the ram at its start stop, both function
+        lines vented, the supply line at the regulator's outlet pressure for that bank
+        state, and the bank's gas state after that draw. A sequence's function that no
+        earlier step moved starts here, on the bank the earlier steps left
+        (``delivered = 0`` is the model's own rest, the one-function start)."""
+        if not delivered >= 0.0:
+            raise ValueError(f"fluid delivered must be >= 0 m^3, got {delivered!r}")
+        return cls.from_model(model, model.rest_vector(delivered))
+
     def to_vector(self, model: StateSlots) -> np.ndarray:
         """This state as the initial state vector of ``model``'s operation.
 
@@ -202,6 +214,13 @@ class StateSlots(Protocol):
     bank: BankCurve | None
 
     def source_pressure(self, V_src: float) -> tuple[float, float]: ...
+
+
+class RestSlots(StateSlots, Protocol):
+    """A model that can give its rest state vector on a source that has delivered some
+    fluid already (``simulation.model.Model.rest_vector``)."""
+
+    def rest_vector(self, delivered: float) -> np.ndarray: ...
 
 
 class _Line(Protocol):

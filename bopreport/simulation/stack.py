@@ -1,0 +1,384 @@
+"""The stack's sequences whose steps run one after another on shared banks (docs/model.md,
+"Sequences on a shared bank").
+
+Each step is one function's own simulation (:func:`~bopreport.simulation.solver.simulate`)
+with the function's Parameters (its one-function workbook, or the stack workbook's own
+function for the ``simulated`` row) and its supply replaced by the stack's: the Banks
+row, through the Regulators row the function names (its set point), or the bank
+directly. The bank is shared: the fluid the earlier steps drew from it is where the
+next step's bank starts (:meth:`State.at_rest <bopreport.simulation.state.State.at_rest>`
+for a function no earlier step moved; a function moved before starts from the state
+its last step left, on the bank as it is now). Every sequence starts from its banks at
+charge.
+
+Built: steps that do not overlap in time (``after`` a step, or ``at`` a time after the
+steps before have ended), ram functions, surface banks (accumulator or regulated),
+regulators without a flow capacity. Everything else is refused with the row named and
+the words "not built yet", never simulated as something it is not.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from bopreport.compliance.limits import governing_limits, horizon
+from bopreport.errors import SimulationError
+from bopreport.hydraulics.gas import bank_from_supply
+from bopreport.outcome.stack import BankResult, SequenceResult, SequenceStepResult
+from bopreport.parameters import (
+    Bank,
+    Parameters,
+    Regulator,
+    SequenceStep,
+    StackFunction,
+    StackSpec,
+    Supply,
+)
+from bopreport.simulation.model import Model
+from bopreport.simulation.results import Result
+from bopreport.simulation.scenarios import OPENING, SCENARIO_1, SCENARIO_2
+from bopreport.simulation.solver import simulate
+from bopreport.simulation.state import State, bank_state
+from bopreport.units import quantity_text
+
+NOT_BUILT = "not built yet"
+TIME_TOLERANCE = 1.0e-9  # [s]: a step "at" the previous step's end does not overlap it
+FunctionLoader = Callable[[StackFunction], Parameters]
+
+
+class NotBuilt(Exception):
+    """A part of a sequence the stack simulation does not build yet (the message says
+    which row and what)."""
+
+
+def _psi(value: float) -> str:
+    return quantity_text(value, "psi", "pressure", 5)
+
+
+def _row(step: SequenceStep) -> str:
+    return f"Sequences row '{step.sequence}' step '{step.step}'"
+
+
+@dataclass(frozen=True)
+class Feed:
+    """What feeds a function on the stack: its bank and, when it names one, regulator."""
+
+    bank: Bank
+    regulator: Regulator | None
+
+
+def feed(stack: StackSpec, supply: str, where: str) -> Feed:
+    """The bank (and regulator) a Functions row's ``supply`` names; NotBuilt for what the
+    simulation does not build yet."""
+    banks = {b.name: b for b in stack.banks}
+    regulators = {r.name: r for r in stack.regulators}
+    regulator = regulators.get(supply)
+    bank = banks.get(regulator.bank if regulator is not None else supply)
+    if bank is None:  # the workbook rules make this an error; kept for direct callers
+        raise NotBuilt(f"{where}: supply '{supply}' names no Banks or Regulators row")
+    if regulator is not None and regulator.cv is not None:
+        raise NotBuilt(
+            f"{where}: regulator '{regulator.name}' has a flow capacity (cv "
+            f"{regulator.cv:g}); a regulator that droops with flow is {NOT_BUILT} (leave cv "
+            "blank for one that holds its set point at any flow)"
+        )
+    if bank.location != "surface":
+        raise NotBuilt(
+            f"{where}: bank '{bank.name}' is subsea; banks at depth (sea head, seabed "
+            f"temperature, the precharge set on deck) are {NOT_BUILT}"
+        )
+    return Feed(bank, regulator)
+
+
+def fed_parameters(params: Parameters, fed: Feed) -> Parameters:
+    """The function's Parameters with its supply replaced by the stack's bank and
+    regulator. What is the function's own stays (its SPM valve, signal delay, the
+    regulator's drop, the vent, its seal criterion); the bank's gas, bottles,
+    pressures and temperature are the Banks row's, the set point the Regulators row's.
+    A function fed from an accumulator bank directly sees the bank's pressure (the
+    model's regulator at a set point of the charge: its smoothing, 1 % of the set
+    point, takes at most half of that off the bank's pressure near charge)."""
+    bank, reg = fed.bank, fed.regulator
+    sup = params.supply
+    set_point = bank.charge if reg is None else min(reg.set_point, bank.charge)
+    common = {
+        "regulator_pressure": set_point,
+        "minimum_operating_pressure": bank.minimum_operating_pressure,
+        "polytropic_exponent": None,
+        "deck_temperature": None,
+    }
+    if bank.kind == "regulated":
+        supply = dataclasses.replace(
+            sup,
+            mode="regulated",
+            accumulator_charge_pressure=None,
+            accumulator_precharge_pressure=None,
+            precharge_temperature=None,
+            bottle_volume=None,
+            bottle_count=0,
+            **common,
+        )
+    else:
+        supply = dataclasses.replace(
+            sup,
+            mode="accumulator",
+            accumulator_charge_pressure=bank.charge,
+            accumulator_precharge_pressure=bank.precharge,
+            precharge_temperature=bank.temperature,
+            bottle_volume=bank.bottle_volume,
+            bottle_count=int(bank.bottle_count or 0),
+            gas_model=bank.gas_model,
+            **common,
+        )
+    return dataclasses.replace(params, supply=supply)
+
+
+def bank_pressure(supply: Supply, drawn: float, model: Model | None = None) -> float:
+    """Gauge gas pressure [Pa] of the bank after ``drawn`` [m^3] (a regulated source:
+    its pressure)."""
+    if supply.mode != "accumulator":
+        return supply.regulator_pressure
+    if model is not None and model.bank is not None:
+        return bank_state(model.bank, drawn).gas_pressure
+    from bopreport.hydraulics.gas import BankCurve
+
+    return BankCurve(bank_from_supply(supply)).pressure(drawn)[0]
+
+
+def usable_volume(bank: Bank) -> float | None:
+    """Fluid the bank delivers from charge down to its minimum operating pressure (the
+    precharge when none is given) by its gas law [m^3]; None for a regulated source."""
+    if bank.kind != "accumulator":
+        return None
+    from bopreport.hydraulics.gas import Bank as GasBank
+
+    assert bank.precharge is not None and bank.bottle_volume is not None
+    gas = GasBank(
+        precharge_pressure=bank.precharge,
+        charge_pressure=bank.charge,
+        gas_volume=bank.bottle_volume * int(bank.bottle_count or 0),
+        temperature=bank.temperature,
+        gas_model=bank.gas_model,
+    )
+    floor = bank.minimum_operating_pressure
+    if floor is None or floor < bank.precharge:
+        floor = bank.precharge
+    V = min(gas.volume_at(gas.absolute(floor)), gas.gas_volume)
+    return max(V - gas.charge_gas_volume, 0.0)
+
+
+@dataclass(frozen=True)
+class _Planned:
+    step: SequenceStep
+    function: StackFunction
+    params: Parameters  # fed from the stack's supply
+    bank: Bank
+
+
+def _plan(stack: StackSpec, rows: list[SequenceStep], load: FunctionLoader) -> list[_Planned]:
+    """Each row's function and supply, or NotBuilt naming the first row not built."""
+    functions = {f.function: f for f in stack.functions}
+    planned = []
+    for row in rows:
+        where = _row(row)
+        if row.start == "with":
+            raise NotBuilt(
+                f"{where}: start = with (functions moving at the same time, one coupled "
+                f"network on their shared supply) is {NOT_BUILT}"
+            )
+        if row.until in ("closed", "time"):
+            raise NotBuilt(f"{where}: until = {row.until} is {NOT_BUILT} (sealed, opened are)")
+        function = functions.get(row.function)
+        if function is None:
+            raise NotBuilt(f"{where}: function '{row.function}' names no supply")
+        if function.kind != "ram":
+            raise NotBuilt(
+                f"{where}: function '{row.function}' is a {function.kind}; only rams are "
+                f"simulated on the stack, the {function.kind} is {NOT_BUILT}"
+            )
+        if not function.workbook and not function.simulated:
+            raise NotBuilt(
+                f"{where}: ram '{row.function}' is described inline on the Functions sheet; "
+                f"a ram simulated from inline data is {NOT_BUILT}: give it a one-function "
+                "workbook (the workbook column)"
+            )
+        fed = feed(stack, function.supply, where)
+        params = fed_parameters(load(function), fed)
+        if params.solver.line_segments > 1:
+            raise NotBuilt(
+                f"{where}: the workbook of '{row.function}' uses the segmented line model "
+                f"(Solver.line_segments > 1); steps on it are {NOT_BUILT}"
+            )
+        planned.append(_Planned(row, function, params, fed.bank))
+    return planned
+
+
+def _scenario(p: _Planned) -> str:
+    if p.step.action == "open":
+        return OPENING
+    return SCENARIO_2 if p.params.drill_pipe.present else SCENARIO_1
+
+
+def run_sequence(stack: StackSpec, sequence: str, load: FunctionLoader) -> SequenceResult:
+    """The sequence's steps in sheet order, each from the banks the earlier ones left.
+
+    ``load(function)`` gives a Functions row's own Parameters (from its workbook). A
+    sequence with a part that is not built is returned NOT RUN with the reason, none of
+    it simulated. A step that does not reach its end is a FAIL and the later steps still
+    run (the commands are the operator's); each run is bounded by its function's
+    horizon (3 x its strictest limit) and wall-time budget, so a bank that runs dry ends
+    in a stall or at the horizon, never a hang.
+    """
+    rows = [s for s in stack.sequences if s.sequence == sequence]
+    try:
+        planned = _plan(stack, rows, load)
+        timing = _timing(planned)
+    except NotBuilt as exc:
+        return SequenceResult(sequence, (), (), None, "NOT RUN", None, str(exc))
+    drawn: dict[str, float] = {}  # bank -> fluid drawn since charge
+    last: dict[str, State] = {}  # function -> the state its last step left
+    ends: dict[str, float] = {}  # step -> its end [s]
+    steps: list[SequenceStepResult] = []
+    for p in planned:
+        start_s = timing(p.step, ends)
+        sid = _scenario(p)
+        model = Model(p.params, sid)
+        before = drawn.get(p.bank.name, 0.0)
+        previous = last.get(p.step.function)
+        if previous is None:
+            start = State.at_rest(model, before)
+        else:
+            bank = None if model.bank is None else bank_state(model.bank, before)
+            start = dataclasses.replace(previous, delivered=before, bank=bank)
+        _, strictest = governing_limits(p.params)
+        try:
+            result = simulate(p.params, sid, t_end=horizon(p.params, strictest), start=start)
+        except SimulationError as exc:
+            raise SimulationError(f"sequence '{sequence}', {_row(p.step)}: {exc}") from None
+        end = result.end_state
+        assert end is not None
+        after = end.delivered
+        drawn[p.bank.name] = after
+        last[p.step.function] = end
+        p_before = bank_pressure(p.params.supply, before, model)
+        p_after = bank_pressure(p.params.supply, after, model)
+        steps.append(_step_result(p, result, start_s, after - before, p_before, p_after))
+        ends[p.step.step] = steps[-1].end_s
+    failed = next((s for s in steps if s.outcome != "PASS"), None)
+    total = max(s.end_s for s in steps) if steps else 0.0
+    if failed is None:
+        message = f"every step reached its end; {total:.2f} s from the first command"
+    else:
+        message = f"step '{failed.step}' ({failed.function}) failed: {failed.message}"
+    banks = _banks(planned, drawn)
+    outcome = "PASS" if failed is None else "FAIL"
+    return SequenceResult(
+        sequence,
+        tuple(steps),
+        banks,
+        total,
+        outcome,
+        None if failed is None else failed.step,
+        message,
+    )
+
+
+def _timing(planned: list[_Planned]) -> Callable[[SequenceStep, dict[str, float]], float]:
+    """Check that no step overlaps another (NotBuilt), and give the start of a step from
+    the ends of those before it."""
+    names = [p.step.step for p in planned]
+    for i, p in enumerate(planned):
+        if p.step.start == "after" and p.step.reference not in names[:i]:
+            raise NotBuilt(
+                f"{_row(p.step)}: it follows step '{p.step.reference}', which comes later "
+                f"on the sheet; steps run in sheet order, a step after a later one is "
+                f"{NOT_BUILT}"
+            )
+
+    def start_of(step: SequenceStep, ends: dict[str, float]) -> float:
+        delay = step.delay or 0.0
+        start = delay if step.start == "at" else ends[step.reference] + delay
+        busy = max(ends.values(), default=0.0)
+        if start < busy - TIME_TOLERANCE:
+            raise NotBuilt(
+                f"{_row(step)}: it starts at {start:.3g} s, before the steps above it have "
+                f"ended ({busy:.3g} s); steps that overlap in time are {NOT_BUILT}"
+            )
+        return start
+
+    return start_of
+
+
+def _step_result(
+    p: _Planned, result: Result, start_s: float, fluid: float, p_before: float, p_after: float
+) -> SequenceStepResult:
+    closing = result.closing_time
+    if p.step.action == "close":
+        reached = result.seal_time is not None
+        done_at = result.seal_time
+    else:
+        reached = result.termination == "opened" and closing is not None
+        done_at = closing
+    duration = done_at if reached and done_at is not None else float(result.t[-1])
+    sup = p.params.supply
+    bank = (
+        f"bank '{p.bank.name}' at {_psi(p_before)} before the step and {_psi(p_after)} at its end"
+    )
+    if reached:
+        word = "sealed" if p.step.action == "close" else "opened"
+        message = f"{word} {duration:.2f} s after its command; {bank}"
+    elif p.step.action == "close":
+        seal = result.seal_pressure
+        need = "" if seal is None else f"; sealing needs {_psi(seal)} at the close chamber"
+        if result.closed:
+            how = "closed but did not seal"
+        elif result.termination == "stalled":
+            how = "stalled short of closed"
+        else:
+            how = f"did not close within {duration:.3g} s"
+        message = f"{how}: {bank} (regulator set point {_psi(sup.regulator_pressure)}){need}"
+    else:
+        message = f"did not open within {duration:.3g} s: {bank}"
+    return SequenceStepResult(
+        step=p.step.step,
+        function=p.step.function,
+        action=p.step.action,
+        bank=p.bank.name,
+        start_s=start_s,
+        closing_time_s=closing,
+        seal_time_s=result.seal_time,
+        end_s=start_s + duration,
+        fluid_drawn_m3=fluid,
+        bank_pressure_before_pa=p_before,
+        bank_pressure_after_pa=p_after,
+        seal_pressure_pa=result.seal_pressure if p.step.action == "close" else None,
+        outcome="PASS" if reached else "FAIL",
+        message=message,
+    )
+
+
+def _banks(planned: list[_Planned], drawn: dict[str, float]) -> tuple[BankResult, ...]:
+    out = []
+    seen: dict[str, _Planned] = {}
+    for p in planned:
+        seen.setdefault(p.bank.name, p)
+    for name, p in seen.items():
+        fluid = drawn.get(name, 0.0)
+        out.append(
+            BankResult(
+                id=name,
+                sequence=p.step.sequence,
+                initial_pressure_pa=bank_pressure(p.params.supply, 0.0),
+                final_pressure_pa=bank_pressure(p.params.supply, fluid),
+                fluid_drawn_m3=fluid,
+                usable_m3=usable_volume(p.bank),
+            )
+        )
+    return tuple(out)
+
+
+def run_sequences(stack: StackSpec, load: FunctionLoader) -> tuple[SequenceResult, ...]:
+    """Every sequence of the workbook, each from its banks at charge."""
+    return tuple(run_sequence(stack, name, load) for name in stack.sequence_names)
