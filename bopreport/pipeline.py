@@ -37,26 +37,31 @@ from bopreport.outcome import (
     MeasurementsResult,
     PressureMargin,
     ScenarioAnswer,
+    SequenceResult,
     UncertaintyResult,
+    Verdict,
 )
 from bopreport.outputs import OutputSet
-from bopreport.parameters import Limit, Parameters
+from bopreport.parameters import Limit, Parameters, StackFunction
 from bopreport.report import plots
 from bopreport.results_json import (
     calibration_document,
     dumps,
     results_json,
     simulate_document,
+    stack_sections,
 )
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, SCENARIO_2, SCENARIOS
 from bopreport.simulation.solver import simulate
+from bopreport.simulation.stack import run_sequences
 from bopreport.studies import Progress, calibration, quiet
 from bopreport.studies.acceptance import compare, measurements_result
 from bopreport.studies.regulator import regulator_study
 from bopreport.studies.uncertainty import quantile_verdict, uncertainty_study
 from bopreport.workbook.calibrated import calibrated_workbook
 from bopreport.workbook.schema import MAX_BUILD_TIME
+from bopreport.workbook.stack_rules import function_workbook_path
 from bopreport.workbook.traces import trace_path
 from bopreport.workbook.validate import load_parameters, load_workbook
 
@@ -208,11 +213,14 @@ def build(
         gas = params.supply.gas_model
         verdict, reason = quantile_verdict((verdict, reason), spread, accumulator, gas)
     measured = run_measurements(params, t_end, progress)  # issue 16
+    sequences = run_stack_sequences(loaded, params, progress)
+    verdict, reason = sequence_verdict((verdict, reason), sequences)
     progress("assessing the results")
     warnings = all_warnings(loaded, results)
     warnings += tuple(w for w in (sizing_warning(sizing), lumped_line_warning(params, checks)) if w)
     if operator is not None and not operator.passed:
         warnings += (f"operator: {operator.message}",)
+    warnings += sequence_warnings(sequences)
     return BuildResult(
         loaded=loaded,
         parameters=params,
@@ -238,6 +246,57 @@ def build(
         measurements=measured,
         answers=answers,
         operator_pressure=operator,
+        sequences=sequences,
+    )
+
+
+# ------------------------------------------------------------ the stack's sequences
+
+
+def run_stack_sequences(
+    loaded: LoadedWorkbook, params: Parameters, progress: Progress = quiet
+) -> tuple[SequenceResult, ...]:
+    """The Sequences sheet's sequences on the stack's banks (none without the sheet).
+
+    Each function's Parameters are its one-function workbook's (read again from the
+    folder, the file the validation hashed), or this workbook's own for the
+    ``simulated`` row."""
+    stack = params.stack
+    if stack is None or not stack.sequences:
+        return ()
+    read: dict[str, Parameters] = {}
+
+    def load(function: StackFunction) -> Parameters:
+        if not function.workbook:
+            return params
+        if function.workbook not in read:
+            path = function_workbook_path(function.workbook, loaded.path)
+            read[function.workbook] = _load(path)[1]
+        return read[function.workbook]
+
+    progress(f"simulating the stack's {len(stack.sequence_names)} sequence(s)")
+    return run_sequences(stack, load)
+
+
+def sequence_verdict(
+    verdict: tuple[Verdict, str], sequences: Sequence[SequenceResult]
+) -> tuple[Verdict, str]:
+    """FAIL when a sequence has a step that did not reach its end (a bank that ran
+    down included); a sequence not run leaves the verdict as it is (its warning says
+    why)."""
+    failed = [s for s in sequences if s.outcome == "FAIL"]
+    if not failed:
+        return verdict
+    words = "; ".join(f"sequence '{s.id}': {s.message}" for s in failed)
+    if verdict[0] == "FAIL":
+        return "FAIL", f"{verdict[1]}; {words}"
+    return "FAIL", words
+
+
+def sequence_warnings(sequences: Sequence[SequenceResult]) -> tuple[str, ...]:
+    """A sequence not run: why, as a warning (page 1 and the terminal)."""
+    return tuple(
+        f"sequence {s.id}: not run: {s.message}" for s in sequences if s.outcome == "NOT RUN"
     )
 
 
@@ -308,8 +367,15 @@ def simulate_json(path: str | Path, progress: Progress = quiet) -> dict[str, Any
 
 def simulate_run(
     path: str | Path, progress: Progress = quiet
-) -> tuple[dict[str, Any], LoadedWorkbook, dict[str, Result], tuple[ScenarioAnswer, ...]]:
-    """``bopreport simulate``: the document, the workbook, the runs and their answers."""
+) -> tuple[
+    dict[str, Any],
+    LoadedWorkbook,
+    dict[str, Result],
+    tuple[ScenarioAnswer, ...],
+    tuple[SequenceResult, ...],
+]:
+    """``bopreport simulate``: the document, the workbook, the runs and their answers,
+    and the stack's sequences (none without a Sequences sheet)."""
     loaded, params = _load(path)
     progress = _budget(progress, params)
     applicable, strictest = governing_limits(params)
@@ -320,7 +386,11 @@ def simulate_run(
     # issue 12.1: the quasi-static answer (simulate runs no set-point search)
     answers = closing_answers(params, results, [], strictest)
     doc["answers"] = [a.to_dict() for a in answers]
-    return doc, loaded, results, answers
+    sequences = run_stack_sequences(loaded, params, progress)
+    if sequences:  # only for a workbook with sequences (docs/contract.md section 5)
+        doc |= stack_sections(sequences)
+        doc["warnings"] += list(sequence_warnings(sequences))
+    return doc, loaded, results, answers, sequences
 
 
 def closing_answers(

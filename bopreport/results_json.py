@@ -14,7 +14,7 @@ from typing import Any
 
 from bopreport import __version__
 from bopreport.inputs import LoadedWorkbook
-from bopreport.outcome import BuildResult, CalibrationResult, Check, Verdict
+from bopreport.outcome import BuildResult, CalibrationResult, Check, SequenceResult, Verdict
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import SCENARIOS
 
@@ -76,7 +76,21 @@ def results_json(build: BuildResult) -> dict[str, Any]:
     doc["answers"] = [a.to_dict() for a in build.answers]
     op = build.operator_pressure  # issue 12.7
     doc["operator_pressure"] = op.to_dict() if op is not None else None
+    doc |= stack_sections(build.sequences)
     return _clean(doc)
+
+
+def stack_sections(sequences: Sequence[SequenceResult]) -> dict[str, Any]:
+    """``sequences[]`` and ``banks[]`` (docs/contract.md section 5), only for a workbook
+    with sequences: a one-function workbook's document does not change."""
+    if not sequences:
+        return {}
+    return _clean(
+        {
+            "sequences": [s.to_dict() for s in sequences],
+            "banks": [b.to_dict() for s in sequences for b in s.banks],
+        }
+    )
 
 
 def simulate_document(

@@ -167,6 +167,7 @@ def _build_one(
             f"  {'PASS' if d['pass'] else 'FAIL'}  {d['standard']} {d['edition']} "
             f"{d['scenario']}: {value} against {d['limit']:g} s"
         )
+    _print_sequences(result)
     if result.uncertainty is not None:
         from bopreport.report.uncertainty import summary_lines
 
@@ -192,6 +193,21 @@ def _build_one(
     if fail_on_noncompliance and result.verdict != "PASS":
         return 1
     return 0
+
+
+def _print_sequences(result: Any) -> None:
+    """Each stack sequence's timeline (none for a one-function workbook)."""
+    sequences = getattr(result, "sequences", ())
+    if not sequences:
+        return
+    from bopreport.report.answers import unit_prefs
+    from bopreport.report.format import UnitPrefs, user_units
+    from bopreport.report.stack import timeline_lines
+
+    loaded = getattr(result, "loaded", None)
+    with user_units(unit_prefs(loaded) if loaded is not None else UnitPrefs()):
+        for line in timeline_lines(sequences):
+            click.echo(f"  {line}")
 
 
 def _print_closings(result: Any) -> None:

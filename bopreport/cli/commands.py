@@ -115,11 +115,12 @@ def simulate(files: tuple[Path, ...], as_json: bool) -> None:
         unit_prefs,
     )
     from bopreport.report.format import user_units
+    from bopreport.report.stack import timeline_lines
     from bopreport.results_json import dumps
 
     docs = []
     for file in files:
-        doc, loaded, results, answers = simulate_run(file)
+        doc, loaded, results, answers, sequences = simulate_run(file)
         docs.append(doc)
         if as_json:
             continue
@@ -151,5 +152,8 @@ def simulate(files: tuple[Path, ...], as_json: bool) -> None:
                 f"  {'PASS' if c['pass'] else 'FAIL'}  {c['standard']} {c['edition']} "
                 f"{c['scenario']}: {value} against {c['limit']:g} s"
             )
+        with user_units(unit_prefs(loaded)):
+            for line in timeline_lines(sequences):  # the stack's sequences, if any
+                click.echo(f"  {line}")
     if as_json:
         click.echo(dumps(docs[0] if len(docs) == 1 else {"workbooks": docs}))

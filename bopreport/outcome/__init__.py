@@ -10,6 +10,7 @@ import X`` is the import to use:
   250.731(a)(4)/(5) quantities (issue 13);
 - ``studies``: the uncertainty study (issue 15);
 - ``measurements``: the Measurements sheet and the calibration (issue 16);
+- ``stack``: the stack's sequences and the banks they drew on;
 - ``build``: ``BuildResult``, everything one build produced.
 """
 
@@ -41,6 +42,7 @@ from bopreport.outcome.sizing import (
     SizingFunction,
     SizingRow,
 )
+from bopreport.outcome.stack import BankResult, SequenceResult, SequenceStepResult
 from bopreport.outcome.studies import (
     Exceedance,
     ScenarioSpread,
@@ -53,6 +55,7 @@ __all__ = [
     "AccumulatorCheck",
     "AccumulatorSizing",
     "BankCheck",
+    "BankResult",
     "BuildResult",
     "CalibrationResult",
     "Check",
@@ -69,6 +72,8 @@ __all__ = [
     "ScenarioAnswer",
     "ScenarioSpread",
     "Sensitivity",
+    "SequenceResult",
+    "SequenceStepResult",
     "ShearCheck",
     "ShearMethodRow",
     "SizingFunction",

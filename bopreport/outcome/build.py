@@ -18,6 +18,7 @@ from bopreport.outcome.checks import (
 )
 from bopreport.outcome.measurements import MeasurementsResult
 from bopreport.outcome.sizing import AccumulatorCheck, AccumulatorSizing, RegulatoryQuantities
+from bopreport.outcome.stack import SequenceResult
 from bopreport.outcome.studies import UncertaintyResult
 
 if TYPE_CHECKING:  # imported for types only, to keep this module light
@@ -56,3 +57,5 @@ class BuildResult:
     # issue 12.1: per closing scenario, the one answer on the regulator pressure
     answers: tuple[ScenarioAnswer, ...] = ()
     operator_pressure: OperatorPressureCheck | None = None  # issue 12.7
+    # the stack's sequences (Sequences sheet; empty without one): docs/contract.md section 5
+    sequences: tuple[SequenceResult, ...] = ()

@@ -3,9 +3,11 @@ supply): the rules that tie their rows together, each problem at its cell.
 
 A Functions row is a stack function when it names a supply; with any row on the Banks,
 Regulators or Sequences sheet every Functions row must. Names are matched exactly
-(as entered, without surrounding blanks). The stack simulation is not built yet: a
-workbook with these sheets gets :data:`NOT_SIMULATED` as a warning, so its report never
-reads as an answer for the stack (docs/contract.md section 5).
+(as entered, without surrounding blanks). Of the stack simulation only the sequences
+whose steps run one after another are built (bopreport.simulation.stack): a workbook
+with these sheets gets :data:`NOT_SIMULATED` as a warning that says what is and is not,
+so its report never reads as an answer for more of the stack than was simulated
+(docs/contract.md section 5).
 """
 
 from __future__ import annotations
@@ -24,9 +26,15 @@ from bopreport.workbook.reader import safe_text
 from bopreport.workbook.sheets import ParameterValues, TableValues
 
 NOT_SIMULATED = (
-    "the Banks, Regulators and Sequences sheets were read and validated; the stack "
-    "simulation is not built yet: this report answers only for the workbook's own "
-    "function (Cylinder sheet)"
+    "the Banks, Regulators and Sequences sheets were read and validated; the sequences "
+    "whose steps run one after another (rams with their own workbook, on surface banks) "
+    "are simulated on their shared bank, their timelines in results.json (sequences[], "
+    "banks[]) and on the terminal, not yet in this PDF, and a step that fails makes the "
+    "verdict FAIL; the stack simulation is not built yet for steps that overlap (start = "
+    "with), annulars, valves and connectors, banks at depth and regulators with a cv (a "
+    "sequence with one is not run, and a warning says why), nor for the table of every "
+    "function: the rest of this report answers only for the workbook's own function "
+    "(Cylinder sheet)"
 )
 WORKBOOK_SUFFIXES = (".xlsx", ".xlsm")
 MAX_FUNCTION_WORKBOOK_BYTES = 20_000_000  # a one-function workbook is well under 1 MB

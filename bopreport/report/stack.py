@@ -1,0 +1,68 @@
+"""The stack's sequences in words: the timeline lines the terminal prints (and the
+report's table rows), in the units the workbook was filled in."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from bopreport.outcome.stack import SequenceResult, SequenceStepResult
+from bopreport.report.format import fmt_p, fmt_volume
+
+
+def _t(seconds: float | None) -> str:
+    return "-" if seconds is None else f"{seconds:.2f} s"
+
+
+def step_row(s: SequenceStepResult) -> list[str]:
+    """One step as table cells: step, function, action, start, close, seal, end, fluid
+    drawn, bank before -> after, outcome."""
+    return [
+        s.step,
+        s.function,
+        s.action,
+        _t(s.start_s),
+        _t(s.closing_time_s),
+        _t(s.seal_time_s),
+        _t(s.end_s),
+        fmt_volume(s.fluid_drawn_m3),
+        f"{fmt_p(s.bank_pressure_before_pa)} -> {fmt_p(s.bank_pressure_after_pa)}",
+        s.outcome,
+    ]
+
+
+STEP_HEADER = (
+    "step",
+    "function",
+    "action",
+    "start",
+    "closed",
+    "sealed",
+    "end",
+    "fluid drawn",
+    "bank",
+    "result",
+)
+
+
+def timeline_lines(sequences: Sequence[SequenceResult]) -> list[str]:
+    """Each sequence's verdict line, then a line per step (times from the sequence's
+    start; closed and sealed from the step's command)."""
+    lines = []
+    for seq in sequences:
+        if seq.outcome == "NOT RUN":
+            lines.append(f"sequence {seq.id}: NOT RUN: {seq.message}")
+            continue
+        lines.append(f"sequence {seq.id}: {seq.outcome}, {_t(seq.total_time_s)} in all")
+        for s in seq.steps:
+            if s.action == "close":
+                timing = f"closed {_t(s.closing_time_s)}, sealed {_t(s.seal_time_s)}"
+            else:
+                timing = f"opened {_t(s.closing_time_s)}"
+            lines.append(
+                f"  {s.outcome}  {s.step} {s.function} {s.action} at {_t(s.start_s)}: "
+                f"{timing}, ends {_t(s.end_s)}; drew {fmt_volume(s.fluid_drawn_m3)}, bank "
+                f"{fmt_p(s.bank_pressure_before_pa)} -> {fmt_p(s.bank_pressure_after_pa)}"
+            )
+            if s.outcome != "PASS":
+                lines.append(f"        {s.message}")
+    return lines
