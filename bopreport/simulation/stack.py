@@ -178,9 +178,10 @@ class _Planned:
 
 
 def _plan(stack: StackSpec, rows: list[SequenceStep], load: FunctionLoader) -> list[_Planned]:
-    """Each row's function and supply, or NotBuilt naming the first row not built."""
+    """Each row's function and supply, or NotBuilt naming the first row not built (every
+    row is checked before any workbook is read)."""
     functions = {f.function: f for f in stack.functions}
-    planned = []
+    checked = []
     for row in rows:
         where = _row(row)
         if row.start == "with":
@@ -204,15 +205,29 @@ def _plan(stack: StackSpec, rows: list[SequenceStep], load: FunctionLoader) -> l
                 f"a ram simulated from inline data is {NOT_BUILT}: give it a one-function "
                 "workbook (the workbook column)"
             )
-        fed = feed(stack, function.supply, where)
+        checked.append((row, function, feed(stack, function.supply, where)))
+    _in_order(rows)
+    planned = []
+    for row, function, fed in checked:
         params = fed_parameters(load(function), fed)
         if params.solver.line_segments > 1:
             raise NotBuilt(
-                f"{where}: the workbook of '{row.function}' uses the segmented line model "
+                f"{_row(row)}: the workbook of '{row.function}' uses the segmented line model "
                 f"(Solver.line_segments > 1); steps on it are {NOT_BUILT}"
             )
         planned.append(_Planned(row, function, params, fed.bank))
     return planned
+
+
+def _in_order(rows: list[SequenceStep]) -> None:
+    """Steps run in sheet order: one that follows a step further down is NotBuilt."""
+    names = [r.step for r in rows]
+    for i, row in enumerate(rows):
+        if row.start == "after" and row.reference not in names[:i]:
+            raise NotBuilt(
+                f"{_row(row)}: it follows step '{row.reference}', which comes later on the "
+                f"sheet; steps run in sheet order, a step after a later one is {NOT_BUILT}"
+            )
 
 
 def _scenario(p: _Planned) -> str:
@@ -234,15 +249,18 @@ def run_sequence(stack: StackSpec, sequence: str, load: FunctionLoader) -> Seque
     rows = [s for s in stack.sequences if s.sequence == sequence]
     try:
         planned = _plan(stack, rows, load)
-        timing = _timing(planned)
-    except NotBuilt as exc:
+        return _run(sequence, planned)
+    except NotBuilt as exc:  # nothing of it is reported as run
         return SequenceResult(sequence, (), (), None, "NOT RUN", None, str(exc))
+
+
+def _run(sequence: str, planned: list[_Planned]) -> SequenceResult:
     drawn: dict[str, float] = {}  # bank -> fluid drawn since charge
     last: dict[str, State] = {}  # function -> the state its last step left
     ends: dict[str, float] = {}  # step -> its end [s]
     steps: list[SequenceStepResult] = []
     for p in planned:
-        start_s = timing(p.step, ends)
+        start_s = _start_of(p.step, ends)
         sid = _scenario(p)
         model = Model(p.params, sid)
         before = drawn.get(p.bank.name, 0.0)
@@ -285,30 +303,18 @@ def run_sequence(stack: StackSpec, sequence: str, load: FunctionLoader) -> Seque
     )
 
 
-def _timing(planned: list[_Planned]) -> Callable[[SequenceStep, dict[str, float]], float]:
-    """Check that no step overlaps another (NotBuilt), and give the start of a step from
-    the ends of those before it."""
-    names = [p.step.step for p in planned]
-    for i, p in enumerate(planned):
-        if p.step.start == "after" and p.step.reference not in names[:i]:
-            raise NotBuilt(
-                f"{_row(p.step)}: it follows step '{p.step.reference}', which comes later "
-                f"on the sheet; steps run in sheet order, a step after a later one is "
-                f"{NOT_BUILT}"
-            )
-
-    def start_of(step: SequenceStep, ends: dict[str, float]) -> float:
-        delay = step.delay or 0.0
-        start = delay if step.start == "at" else ends[step.reference] + delay
-        busy = max(ends.values(), default=0.0)
-        if start < busy - TIME_TOLERANCE:
-            raise NotBuilt(
-                f"{_row(step)}: it starts at {start:.3g} s, before the steps above it have "
-                f"ended ({busy:.3g} s); steps that overlap in time are {NOT_BUILT}"
-            )
-        return start
-
-    return start_of
+def _start_of(step: SequenceStep, ends: dict[str, float]) -> float:
+    """The start of a step [s] from the ends of the steps before it; NotBuilt when it
+    would start before they have all ended (steps that overlap in time)."""
+    delay = step.delay or 0.0
+    start = delay if step.start == "at" else ends[step.reference] + delay
+    busy = max(ends.values(), default=0.0)
+    if start < busy - TIME_TOLERANCE:
+        raise NotBuilt(
+            f"{_row(step)}: it starts at {start:.3g} s, before the steps above it have "
+            f"ended ({busy:.3g} s); steps that overlap in time are {NOT_BUILT}"
+        )
+    return start
 
 
 def _step_result(
