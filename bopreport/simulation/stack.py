@@ -57,6 +57,10 @@ def _psi(value: float) -> str:
     return quantity_text(value, "psi", "pressure", 5)
 
 
+def _a(word: str) -> str:
+    return f"{'an' if word[:1] in 'aeiou' else 'a'} {word}"
+
+
 def _row(step: SequenceStep) -> str:
     return f"Sequences row '{step.sequence}' step '{step.step}'"
 
@@ -196,7 +200,7 @@ def _plan(stack: StackSpec, rows: list[SequenceStep], load: FunctionLoader) -> l
             raise NotBuilt(f"{where}: function '{row.function}' names no supply")
         if function.kind != "ram":
             raise NotBuilt(
-                f"{where}: function '{row.function}' is a {function.kind}; only rams are "
+                f"{where}: function '{row.function}' is {_a(function.kind)}; only rams are "
                 f"simulated on the stack, the {function.kind} is {NOT_BUILT}"
             )
         if not function.workbook and not function.simulated:

@@ -26,15 +26,11 @@ from bopreport.workbook.reader import safe_text
 from bopreport.workbook.sheets import ParameterValues, TableValues
 
 NOT_SIMULATED = (
-    "the Banks, Regulators and Sequences sheets were read and validated; the sequences "
-    "whose steps run one after another (rams with their own workbook, on surface banks) "
-    "are simulated on their shared bank, their timelines in results.json (sequences[], "
-    "banks[]) and on the terminal, not yet in this PDF, and a step that fails makes the "
-    "verdict FAIL; the stack simulation is not built yet for steps that overlap (start = "
-    "with), annulars, valves and connectors, banks at depth and regulators with a cv (a "
-    "sequence with one is not run, and a warning says why), nor for the table of every "
-    "function: the rest of this report answers only for the workbook's own function "
-    "(Cylinder sheet)"
+    "the stack simulation is not built yet beyond sequences of steps one after another "
+    "(rams with their own workbook, surface banks): timelines in results.json and on the "
+    "terminal, not yet in this PDF; a failed step makes the verdict FAIL. "
+    "Not built: overlapping steps, annulars, valves, connectors, banks at depth, a "
+    "regulator cv (a sequence with one is not run, and says so), a per-function table"
 )
 WORKBOOK_SUFFIXES = (".xlsx", ".xlsm")
 MAX_FUNCTION_WORKBOOK_BYTES = 20_000_000  # a one-function workbook is well under 1 MB
