@@ -409,3 +409,17 @@ def test_simulate_prints_each_timeline(eds, run_cli):
     assert out.returncode in (0, 1), out.stderr
     assert "sequence eds: PASS" in out.stdout
     assert "2 csr close at" in out.stdout and "3 bsr open at" in out.stdout
+
+
+def test_the_build_writes_the_sections_and_the_report_table(eds):
+    from bopreport.report.context import build_context
+    from bopreport.results_json import results_json
+
+    folder, _, (seq,) = eds
+    build = pipeline.build(folder / "stack.xlsx")
+    doc = results_json(build)
+    assert [s["id"] for s in doc["sequences"]] == ["eds"] and len(doc["banks"]) == 1
+    assert doc["sequences"][0]["total_time_s"] == seq.total_time_s
+    (table,) = build_context(build).sequences
+    assert table.summary.startswith("PASS") and len(table.rows) == 3
+    assert [r[1] for r in table.rows] == ["bsr", "csr", "bsr"] and table.notes == ()

@@ -47,6 +47,7 @@ from bopreport.report.sections import (
     ScenarioRow,
     SignOff,
 )
+from bopreport.report.stack import SequenceTable, sequence_tables
 
 if TYPE_CHECKING:
     from bopreport.outcome import BuildResult
@@ -137,6 +138,8 @@ class ReportContext:
     accumulator_scope: str = ""
     accumulator_note: str = ""
     sizing_scope: str = ""
+    # the stack's sequences (section 2.6; none for a one-function workbook)
+    sequences: tuple[SequenceTable, ...] = ()
 
     @property
     def figure_keys(self) -> tuple[str, ...]:
@@ -300,6 +303,7 @@ def _build_context(build: BuildResult) -> ReportContext:
         accumulator_scope=labels.accumulator_scope(build)[0],
         accumulator_note=labels.accumulator_scope(build)[1],
         sizing_scope=labels.sizing_scope(build),
+        sequences=sequence_tables(build.sequences),
     )
 
 

@@ -4,6 +4,7 @@ report's table rows), in the units the workbook was filled in."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from bopreport.outcome.stack import SequenceResult, SequenceStepResult
 from bopreport.report.format import fmt_p, fmt_volume
@@ -66,3 +67,36 @@ def timeline_lines(sequences: Sequence[SequenceResult]) -> list[str]:
             if s.outcome != "PASS":
                 lines.append(f"        {s.message}")
     return lines
+
+
+@dataclass(frozen=True)
+class SequenceTable:
+    """A sequence's timeline as the report prints it (section 2.6)."""
+
+    id: str
+    summary: str  # "PASS, 16.28 s in all" / "NOT RUN"
+    status_class: str  # "pass" / "fail" / ""
+    header: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+    notes: tuple[str, ...]  # the failed steps' messages, or why it was not run
+
+
+def sequence_tables(sequences: Sequence[SequenceResult]) -> tuple[SequenceTable, ...]:
+    """Each sequence's table; call inside ``user_units`` (the workbook's units)."""
+    out = []
+    for seq in sequences:
+        if seq.outcome == "NOT RUN":
+            out.append(SequenceTable(seq.id, "NOT RUN", "", STEP_HEADER, (), (seq.message,)))
+            continue
+        notes = tuple(f"Step {s.step}: {s.message}" for s in seq.steps if s.outcome != "PASS")
+        out.append(
+            SequenceTable(
+                seq.id,
+                f"{seq.outcome}, {_t(seq.total_time_s)} in all",
+                "pass" if seq.outcome == "PASS" else "fail",
+                STEP_HEADER,
+                tuple(tuple(step_row(s)) for s in seq.steps),
+                notes,
+            )
+        )
+    return tuple(out)

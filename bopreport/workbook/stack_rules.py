@@ -27,8 +27,8 @@ from bopreport.workbook.sheets import ParameterValues, TableValues
 
 NOT_SIMULATED = (
     "the stack simulation is not built yet beyond sequences of steps one after another "
-    "(rams with their own workbook, surface banks): timelines in results.json and on the "
-    "terminal, not yet in this PDF; a failed step makes the verdict FAIL. "
+    "(rams with their own workbook, surface banks): timelines in results.json, on the "
+    "terminal and in report section 2.6; a failed step makes the verdict FAIL. "
     "Not built: overlapping steps, annulars, valves, connectors, banks at depth, a "
     "regulator cv (a sequence with one is not run, and says so), a per-function table"
 )
