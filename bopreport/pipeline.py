@@ -265,13 +265,21 @@ def run_stack_sequences(
     if stack is None or not stack.sequences:
         return ()
     read: dict[str, Parameters] = {}
+    hashes = dict(stack.files)  # the SHA-256 of each function workbook as validated
 
     def load(function: StackFunction) -> Parameters:
         if not function.workbook:
             return params
         if function.workbook not in read:
             path = function_workbook_path(function.workbook, loaded.path)
-            read[function.workbook] = _load(path)[1]
+            again, fp = _load(path)
+            if hashes.get(function.workbook, again.sha256) != again.sha256:
+                raise InputError(
+                    f"{loaded.path}: workbook '{function.workbook}' of '{function.function}' "
+                    "changed on disk after it was validated; build again",
+                    file=str(loaded.path),
+                )
+            read[function.workbook] = fp
         return read[function.workbook]
 
     progress(f"simulating the stack's {len(stack.sequence_names)} sequence(s)")

@@ -423,3 +423,36 @@ def test_the_build_writes_the_sections_and_the_report_table(eds):
     (table,) = build_context(build).sequences
     assert table.summary.startswith("PASS") and len(table.rows) == 3
     assert [r[1] for r in table.rows] == ["bsr", "csr", "bsr"] and table.notes == ()
+
+
+def test_on_a_regulated_source_the_second_ram_closes_as_the_first(tmp_path):
+    # a regulated source holds its pressure whatever was drawn: two identical rams one
+    # after another close in the same time, each as one alone from rest
+    path = stack_folder(tmp_path, BOTTLES, EDS[:2])
+    wb = openpyxl.load_workbook(path)
+    ws = wb["Banks"]
+    ws["B2"] = "regulated"  # the kind column
+    for col in "DEFH":  # bottles, bottle volume, precharge, minimum operating pressure
+        ws[f"{col}2"] = None
+    wb.save(path)
+    _, (seq,) = sequences_of(path)
+    one, two = seq.steps
+    assert seq.outcome == "PASS"
+    assert two.closing_time_s == pytest.approx(one.closing_time_s, rel=1e-9)
+    assert two.seal_time_s == pytest.approx(one.seal_time_s, rel=1e-9)
+    assert one.bank_pressure_before_pa == two.bank_pressure_after_pa
+    assert one.bank_pressure_before_pa == pytest.approx(SET_POINT, rel=1e-12)
+    assert seq.banks[0].usable_m3 is None
+    assert seq.banks[0].fluid_drawn_m3 == pytest.approx(
+        one.fluid_drawn_m3 + two.fluid_drawn_m3, rel=1e-12
+    )
+
+
+def test_a_function_workbook_changed_after_validation_is_refused(tmp_path):
+    from bopreport.errors import InputError
+
+    path = stack_folder(tmp_path, BOTTLES, EDS[:2])
+    loaded = load_parameters(path)  # validates and hashes bsr.xlsx and csr.xlsx
+    make_edited(tmp_path, {"DrillPipe": {"present": "yes"}}, name="csr.xlsx")
+    with pytest.raises(InputError, match="changed on disk after it was validated"):
+        pipeline.run_stack_sequences(loaded, loaded.parameters)
