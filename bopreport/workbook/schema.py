@@ -1721,8 +1721,8 @@ BANKS = TableSheet(
     "Banks",
     "Optional: the stack's banks, one per row: accumulator banks (nitrogen bottles, at the "
     "surface or stack-mounted subsea) and regulated sources. Functions rows name a bank or "
-    "a regulator as their supply. The stack simulation is not built yet: the sheet is read "
-    "and validated only.",
+    "a regulator as their supply. Sequences run on surface banks; banks at depth are not "
+    "built yet.",
     (
         Column("bank", "str", "Name of the bank (surface unit, subsea bottles, EDS bank ...)."),
         Column(
@@ -1814,7 +1814,8 @@ BANKS = TableSheet(
 REGULATORS = TableSheet(
     "Regulators",
     "Optional: pressure-reducing valves on the banks (manifold, annular regulators), one "
-    "per row. The stack simulation is not built yet: the sheet is read and validated only.",
+    "per row. A regulator with a cv (flow capacity) is not built yet: its sequences are "
+    "not run.",
     (
         Column("regulator", "str", "Name of the regulator (manifold, annular ...)."),
         Column("bank", "str", "The Banks row it draws from."),
@@ -1847,8 +1848,9 @@ SEQUENCES = TableSheet(
     "Optional: sequences (eds, autoshear, deadman, close_open_close or your own), one step "
     "per row. A step starts at a time (at: delay after the sequence's start), after "
     "another step ends, or with another step (plus delay); blank reference: the step on "
-    "the row above. The stack simulation is not built yet: the sheet is read and "
-    "validated only.",
+    "the row above. Steps one after another on rams with their own workbook are "
+    "simulated; steps that overlap (with) and other kinds are not built yet: such a "
+    "sequence is not run, and the build says why.",
     (
         Column("sequence", "str", "Name of the sequence."),
         Column("step", "str", "Name or number of the step, unique in its sequence."),

@@ -157,8 +157,9 @@ def _about(wb: Workbook, title: str) -> None:
             "bank) and the operator data its kind needs (a ram: piston and rod diameter and "
             "stroke; an annular: closing pressure and close and open volumes; a valve or "
             "connector: close volume and closing pressure), or a one-function workbook in "
-            "this folder or below. These sheets are read and validated; the stack simulation "
-            "is not built yet, and the report says so.",
+            "this folder or below. Sequences whose steps run one after another on rams "
+            "with their own workbook are simulated; the rest of the stack simulation is "
+            "not built yet, and the report says so.",
             False,
         ),
         (
