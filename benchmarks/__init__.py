@@ -1,1 +1,2 @@
-"""Speed and convergence benchmarks (``python -m benchmarks``: the issue 14 figures)."""
+"""Speed and convergence benchmarks (``python -m benchmarks``: the build, one solve, the
+study and the search)."""

@@ -1,4 +1,5 @@
-"""The four speed figures of issue 14, as medians and as ratios to a naive solve.
+"""The four speed figures (the build, one solve, the study, the search), as medians and as
+ratios to a naive solve.
 
 Run: ``.venv/bin/python -m benchmarks [--repeat 3] [--samples 1000] [--jobs 2]``
 
@@ -51,7 +52,8 @@ from bopreport.workbook.validate import load_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 WORKBOOK = ROOT / "input_sheets" / "thesis_case.xlsx"
-GOALS = {"build": 4.0, "solve": 0.010, "study": 10.0, "search": 0.3}  # [s], issue 14
+# [s], the goals set for the speed work (docs/history/2026-12-benchmarks.md)
+GOALS = {"build": 4.0, "solve": 0.010, "study": 10.0, "search": 0.3}
 
 
 _FIRST_KERNEL_SOLVE = """

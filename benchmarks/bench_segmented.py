@@ -1,4 +1,4 @@
-"""Segmented lines (issue 10 item 2) on the three shipped examples, and the energy budget
+"""Segmented lines on the three shipped examples, and the energy budget
 of the lumped model's face-impedance term.
 
 Run: ``.venv/bin/python benchmarks/bench_segmented.py [--repeat 3] [--examples thesis_case]``

@@ -25,7 +25,7 @@ class EchoRow:
     note: str
     default_used: bool
     cell: str
-    # issue 12.6: the user's provenance (the Source column); ``note`` is the Note column,
+    # the user's provenance (the Source column); ``note`` is the Note column,
     # the template's help, which the report never prints as a source. A workbook without
     # a Source column (older format) gives its Note here unless it is the template's help.
     source: str = ""

@@ -76,9 +76,9 @@ class Project:
     checked_by: str = ""
     function: str = ""  # e.g. "Upper shear ram close"
     date: str = ""
-    # issue 13: the shipped limit rows checked (bopreport.compliance.limits.LIMIT_SETS)
+    # the shipped limit rows checked (bopreport.compliance.limits.LIMIT_SETS)
     limit_set: LimitSet = "all"
-    # issue 12.2: earlier revisions, "A 2026-11-02 first issue; B ..." (report table)
+    # earlier revisions, "A 2026-11-02 first issue; B ..." (report table)
     revision_history: str = ""
 
 
@@ -123,11 +123,11 @@ class Supply:
     vent_location: VentLocation = "reservoir"  # reservoir: surface tank; sea: at the BOP depth
     seal_pressure: float | None = si("Pa", None)  # close-chamber pressure that means "sealed"
     seal_pressure_fraction: float = si("-", 0.9)  # used when seal_pressure is None
-    # issue 13: the low and high temperatures of the API 16D 3rd ed. Annex C sizing (the
+    # the low and high temperatures of the API 16D 3rd ed. Annex C sizing (the
     # normal one is precharge_temperature)
     sizing_temperature_low: float | None = si("K", None)
     sizing_temperature_high: float | None = si("K", None)
-    # issue 11.1: minimum operating pressure for a low-pressure seal (OEM); seal pressure
+    # minimum operating pressure for a low-pressure seal (OEM); seal pressure
     # MOPFLPS + p_well / closing ratio when given and seal_pressure is not
     mopflps: float | None = si("Pa", None)
     # the pump recharge check (API Std 53 5th ed. 6.3.5): the pumps' combined output, and
@@ -173,7 +173,7 @@ class Cylinder:
     dead_volume_close: float = si("m^3", 0.0)  # close chamber volume at x = 0
     dead_volume_open: float = si("m^3", 0.0)  # open chamber volume at x = stroke
     operator_count: int = 1  # identical operators in parallel on the same lines [-]
-    # issue 12.7: rated pressure of the operator's chambers; None: assumed from the class
+    # rated pressure of the operator's chambers; None: assumed from the class
     operator_rated_pressure: float | None = si("Pa", None)
 
     @property
@@ -270,7 +270,7 @@ class Segment:
     inner_diameter: float = si("m")
     roughness: float = si("m", 0.0)  # absolute roughness
     elevation_change: float = si("m", 0.0)  # rise in flow direction, already times count
-    # issue 10.2: wall compliance for the segmented line model (None: rigid wall, its
+    # wall compliance for the segmented line model (None: rigid wall, its
     # compliance taken as part of Fluid.bulk_modulus); steel pipe, or a hose's data sheet
     wall_thickness: float | None = si("m", None)
     volumetric_expansion: float | None = si("m^2/Pa", None)  # dV/dp per unit length
@@ -356,7 +356,7 @@ class Limit:
     source: str = ""
     secondary_source: bool = False  # True: value not checked against the standard's own text
     note: str = ""  # provenance and confidence, shown in the report beside the check
-    # issue 13, shipped rows only (a Limits sheet row leaves them blank):
+    # shipped rows only (a Limits sheet row leaves them blank):
     wording: str = ""  # "shall" | "should" | "not known"
     evidence: str = ""  # "primary" | "secondary" | "none" (no public source found)
     limit_sets: tuple[str, ...] = ()  # the LIMIT_SETS the row belongs to
@@ -368,7 +368,7 @@ class Limit:
 
 @dataclass(frozen=True)
 class StackFunction:
-    """Issue 13: one function on the same accumulator bank (a row of the Functions sheet).
+    """one function on the same accumulator bank (a row of the Functions sheet).
 
     A row marked ``simulated`` is the function this workbook simulates: blank volumes and
     closing ratio are then taken from the simulation and the Cylinder sheet.
@@ -470,13 +470,13 @@ class SolverSettings:
     max_wall_time: float = si("s", 60.0)  # of computer time before the run is abandoned
     max_rhs_evaluations: int = 2_000_000
     method: SolverMethod = "LSODA"
-    # issue 11 item 4: wall-clock budget of a whole build (every simulation, the studies,
+    # wall-clock budget of a whole build (every simulation, the studies,
     # the plots and the PDF), checked at each stage by bopreport.pipeline.Budget
     max_build_time: float = si("s", 600.0)
-    # issue 10.1: count a shear the quasi-static pressure cannot hold (completed by a
+    # count a shear the quasi-static pressure cannot hold (completed by a
     # transient surge) as closed; research only, stated on page 1 of the report
     credit_dynamic_shear: bool = False
-    # issue 10.2: cells per line of the segmented (wave-carrying) line model; 1 is the
+    # cells per line of the segmented (wave-carrying) line model; 1 is the
     # lumped model (one rigid column per line, bopreport.simulation.model)
     line_segments: int = 1
 
@@ -496,13 +496,13 @@ class Parameters:
     limits: tuple[Limit, ...] = ()
     solver: SolverSettings = field(default_factory=SolverSettings)
     defaults_used: tuple[str, ...] = ()  # "Sheet.key" of every blank value that took a default
-    functions: tuple[StackFunction, ...] = ()  # issue 13: the Functions sheet
-    study: UncertaintyStudy | None = None  # the Uncertainty and Study sheets (issue 15)
-    acceptance: AcceptanceTest | None = None  # Measurements and Calibration sheets (issue 16)
+    functions: tuple[StackFunction, ...] = ()  # the Functions sheet
+    study: UncertaintyStudy | None = None  # the Uncertainty and Study sheets
+    acceptance: AcceptanceTest | None = None  # Measurements and Calibration sheets
     stack: StackSpec | None = None  # Banks, Regulators, Sequences sheets (contract section 5)
 
 
-# ---------------------------------------------------------------- uncertainty (issue 15)
+# ---------------------------------------------------------------- uncertainty
 # The Uncertainty and Study sheets: which inputs are uncertain and how the study samples
 # them. The study (bopreport.studies.uncertainty) varies them by path, never by hand.
 
@@ -555,7 +555,7 @@ class UncertaintyStudy:
     verdict_on: VerdictOn = "deterministic"
 
 
-# ------------------------------------------------- measurements and calibration (issue 16)
+# ------------------------------------------------- measurements and calibration
 # The Measurements sheet: acceptance-test runs the model is compared with; the
 # Calibration sheet: the parameters `bopreport calibrate` fits to them
 # (bopreport.studies.calibration), named and applied as the Uncertainty sheet's inputs.

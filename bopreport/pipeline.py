@@ -161,7 +161,7 @@ def run_scenarios(
 def submit_regulator_studies(
     params: Parameters, strictest: Limit | None, t_end: float, executor: Executor | None
 ) -> dict[str, Future]:
-    """Issue 14: each closing scenario's regulator study (7-10 runs, independent of
+    """each closing scenario's regulator study (7-10 runs, independent of
     everything else) sent to the study's executor, so that they run on the other cores
     while this process simulates the scenarios (on the Python reference: ~10 runs do not
     pay for loading the compiled kernel). No executor: none sent (the build runs them
@@ -246,7 +246,7 @@ def build(
     if spread is not None and spread.verdict_on == "quantile":
         gas = params.supply.gas_model
         verdict, reason = quantile_verdict((verdict, reason), spread, accumulator, gas)
-    measured = run_measurements(params, t_end, progress)  # issue 16
+    measured = run_measurements(params, t_end, progress)
     sequences = run_stack_sequences(loaded, params, progress)
     verdict, reason = sequence_verdict((verdict, reason), sequences)
     progress("assessing the results")
@@ -352,7 +352,7 @@ def sequence_warnings(sequences: Sequence[SequenceResult]) -> tuple[str, ...]:
     )
 
 
-# ------------------------------------------------ measurements and calibration (issue 16)
+# ------------------------------------------------ measurements and calibration
 
 
 def run_measurements(
@@ -438,7 +438,7 @@ def simulate_run(
     doc["warnings"] = list(all_warnings(loaded, results))  # as in results.json
     if seal_assumption_warning(params):
         doc["warnings"].append(seal_assumption_warning(params))
-    # issue 12.1: the quasi-static answer (simulate runs no set-point search)
+    # the quasi-static answer (simulate runs no set-point search)
     answers = closing_answers(params, results, [], strictest)
     doc["answers"] = [a.to_dict() for a in answers]
     sequences = run_stack_sequences(loaded, params, progress)
@@ -454,7 +454,7 @@ def closing_answers(
     margins: Sequence[PressureMargin],
     strictest: Limit | None,
 ) -> tuple[ScenarioAnswer, ...]:
-    """The one answer per closing scenario that ran (issue 12.1)."""
+    """The one answer per closing scenario that ran."""
     by_id = {m.scenario: m for m in margins}
     return tuple(
         scenario_answer(params, results[sid], by_id.get(sid), strictest)

@@ -70,11 +70,11 @@ def results_json(build: BuildResult) -> dict[str, Any]:
     }
     if build.uncertainty is not None:  # the Uncertainty sheet's study (CONTRACT.md section 4)
         doc["uncertainty"] = build.uncertainty.to_dict()
-    if build.measurements is not None:  # the Measurements sheet (issue 16)
+    if build.measurements is not None:  # the Measurements sheet
         doc["measurements"] = build.measurements.to_dict()
-    # issue 12.1: the one answer per closing scenario (docs/contract.md)
+    # the one answer per closing scenario (docs/contract.md)
     doc["answers"] = [a.to_dict() for a in build.answers]
-    op = build.operator_pressure  # issue 12.7
+    op = build.operator_pressure
     doc["operator_pressure"] = op.to_dict() if op is not None else None
     doc |= stack_sections(build.sequences)
     return _clean(doc)
@@ -115,7 +115,7 @@ def simulate_document(
 
 
 def calibration_document(loaded: LoadedWorkbook, fit: CalibrationResult) -> dict[str, Any]:
-    """calibration.json of `bopreport calibrate` (docs/contract.md, issue 16)."""
+    """calibration.json of `bopreport calibrate` (docs/contract.md)."""
     doc = {
         "tool": {"name": "bopreport", "version": __version__},
         "input": {"file": loaded.path.name, "sha256": loaded.sha256},

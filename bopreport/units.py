@@ -33,7 +33,7 @@ SI_UNITS: dict[str, str] = {
     "linear_density": "kg/m",
     "damping": "N*s/m",
     "stiffness": "N/m",
-    # issue 10.2: a hose's volumetric expansion per unit pressure and length
+    # a hose's volumetric expansion per unit pressure and length
     "volume_expansion": "m**2/Pa",
     "volume_flow": "m**3/s",
 }
@@ -370,7 +370,7 @@ def is_unit_of(unit: str, dimension: str) -> bool:
     return True
 
 
-# ----------------------------------------------------------------- display (issue 12.3)
+# ----------------------------------------------------------------- display
 # The one formatter of a number shown with a unit in a message, a template note or a
 # valid/usual range: in the unit the user (or the row) uses, never in exponent form for
 # ordinary magnitudes, trailing zeros dropped ("0.7874 in", "30000 psi", "-50 degC").

@@ -173,7 +173,7 @@ def _build_one(
 
         for line in summary_lines(result.uncertainty):
             click.echo(f"  {line}")
-    measured = getattr(result, "measurements", None)  # issue 16
+    measured = getattr(result, "measurements", None)
     if measured is not None:
         from bopreport.report.measurements import summary_line
 
@@ -183,7 +183,7 @@ def _build_one(
     from bopreport.report.answers import annotate_warnings, unit_prefs
     from bopreport.report.format import UnitPrefs, user_units
 
-    # the cavitation warnings in the user's pressure unit, as in the report (issue 12, C4)
+    # the cavitation warnings in the user's pressure unit, as in the report
     loaded = getattr(result, "loaded", None)
     with user_units(unit_prefs(loaded) if loaded is not None else UnitPrefs()):
         warned = annotate_warnings(
@@ -211,7 +211,7 @@ def _print_sequences(result: Any) -> None:
 
 
 def _print_closings(result: Any) -> None:
-    """Each closing's times, or why it did not close, and the one answer (issue 12.1),
+    """Each closing's times, or why it did not close, and the one answer,
     in the units the workbook was filled in."""
     from bopreport.report.answers import (
         answer_line,

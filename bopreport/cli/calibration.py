@@ -1,4 +1,4 @@
-"""bopreport calibrate (issue 16): the Calibration sheet fitted to the Measurements runs."""
+"""bopreport calibrate: the Calibration sheet fitted to the Measurements runs."""
 
 from __future__ import annotations
 

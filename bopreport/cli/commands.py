@@ -125,7 +125,7 @@ def simulate(files: tuple[Path, ...], as_json: bool) -> None:
         if as_json:
             continue
         click.echo(f"{file}: {doc['verdict']}")
-        with user_units(unit_prefs(loaded)):  # the user's pressure unit (issue 12, C4)
+        with user_units(unit_prefs(loaded)):  # the user's pressure unit
             print_warnings(annotate_warnings(doc.get("warnings", ()), results))
         by_id = {a.scenario: a for a in answers}
         with user_units(unit_prefs(loaded)):

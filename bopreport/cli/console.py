@@ -167,7 +167,7 @@ def _sigterm_as_interrupt():
         signal.signal(signal.SIGTERM, previous)
 
 
-# ----------------------------------------------------------------- warnings (issue 12.4)
+# ----------------------------------------------------------------- warnings
 
 WARNING_WIDTH = 240  # characters of one warning on the terminal; results.json has it whole
 

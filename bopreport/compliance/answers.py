@@ -1,6 +1,6 @@
-"""One answer per closing scenario to "what regulator pressure closes and seals it?"
-(issue 12.1): the dynamic search's set point beside the quasi-static requirement, and the
-supply pressure at the moments that matter (pipe contact, end of stroke).
+"""One answer per closing scenario to "what regulator pressure closes and seals it?":
+the dynamic search's set point beside the quasi-static requirement, and the supply
+pressure at the moments that matter (pipe contact, end of stroke).
 
 Computed once here; the CLI, the report and results.json quote the same object.
 """

@@ -1,5 +1,5 @@
 """A warning when a passing check is closer to its limit than the lumped line model's
-error (issue 10: the lines as rigid columns against the wave-carrying segmented model).
+error (the lines as rigid columns against the wave-carrying segmented model).
 
 The lumped lines (``Solver.line_segments = 1``, the default) ignore the pressure waves
 and the wall compliance of the segmented model. Converged segmented runs of the shipped

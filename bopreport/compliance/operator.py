@@ -1,4 +1,4 @@
-"""The peak chamber pressure against the ram operator's rated pressure (issue 12.7).
+"""The peak chamber pressure against the ram operator's rated pressure.
 
 When the rams meet, the fluid in the close line is still moving at the stroke's flow;
 the ram stopping at its end stop brings it to rest, and its momentum raises the close
@@ -32,7 +32,7 @@ if TYPE_CHECKING:
 # tested at 1.5 x the operating chamber's rated working pressure, which the manufacturer
 # states for its operator; it sets no value. Searched (session 4): API 16A test clauses,
 # OEM ram BOP data sheets and manuals; none gives a class rating a calculation may cite.
-# So a blank rating is not checked and says so (issue 12, C5): never a pass on an
+# So a blank rating is not checked and says so: never a pass on an
 # unsourced assumption.
 NOT_CHECKED = (
     "not checked: give the operator's rated pressure (Cylinder.operator_rated_pressure) "

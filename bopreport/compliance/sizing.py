@@ -1,4 +1,4 @@
-"""The stack's accumulator sizing by every method, side by side (issue 13).
+"""The stack's accumulator sizing by every method, side by side.
 
 Methods (all pressures gauge in and out, absolute inside; volumes m^3; nitrogen from
 CoolProp through :class:`bopreport.hydraulics.gas.Bank` or :func:`nitrogen_property`):

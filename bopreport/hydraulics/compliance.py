@@ -1,5 +1,5 @@
 """Wall compliance of the lines: the effective bulk modulus and wave speed of a liquid
-in an elastic pipe or a hose (issue 10 item 2).
+in an elastic pipe or a hose.
 
 A liquid column in a wall that stretches under pressure is softer than the liquid
 alone: the volume held per unit length grows with the pressure, so that

@@ -5,11 +5,11 @@ One module per concern; every name is re-exported here, so ``from bopreport.outc
 import X`` is the import to use:
 
 - ``checks``: the limit checks, pressure margin, closing curve, shear, operator pressure
-  and the one answer on the regulator pressure (issue 12.1);
+  and the one answer on the regulator pressure;
 - ``sizing``: the accumulator check, the stack's accumulator sizing and the 30 CFR
-  250.731(a)(4)/(5) quantities (issue 13);
-- ``studies``: the uncertainty study (issue 15);
-- ``measurements``: the Measurements sheet and the calibration (issue 16);
+  250.731(a)(4)/(5) quantities;
+- ``studies``: the uncertainty study;
+- ``measurements``: the Measurements sheet and the calibration;
 - ``stack``: the stack's sequences and the banks they drew on;
 - ``build``: ``BuildResult``, everything one build produced.
 """

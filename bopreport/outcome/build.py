@@ -46,7 +46,7 @@ class BuildResult:
     warnings: tuple[str, ...] = ()
     created: str = ""  # ISO date-time of the build
     extra: dict[str, Any] = field(default_factory=dict)
-    # issue 13: the limit set checked and why; the 30 CFR 250.731(a)(4)/(5) quantities;
+    # the limit set checked and why; the 30 CFR 250.731(a)(4)/(5) quantities;
     # the stack's accumulator sizing by every method
     limit_set: str = "all"
     limit_set_reason: str = ""
@@ -54,10 +54,10 @@ class BuildResult:
     limit_overrides: tuple[str, ...] = ()
     regulatory: RegulatoryQuantities | None = None
     sizing: AccumulatorSizing | None = None
-    uncertainty: UncertaintyResult | None = None  # the Uncertainty sheet's study (issue 15)
-    measurements: MeasurementsResult | None = None  # the Measurements sheet (issue 16)
-    # issue 12.1: per closing scenario, the one answer on the regulator pressure
+    uncertainty: UncertaintyResult | None = None  # the Uncertainty sheet's study
+    measurements: MeasurementsResult | None = None  # the Measurements sheet
+    # per closing scenario, the one answer on the regulator pressure
     answers: tuple[ScenarioAnswer, ...] = ()
-    operator_pressure: OperatorPressureCheck | None = None  # issue 12.7
+    operator_pressure: OperatorPressureCheck | None = None
     # the stack's sequences (Sequences sheet; empty without one): docs/contract.md section 5
     sequences: tuple[SequenceResult, ...] = ()

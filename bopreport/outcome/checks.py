@@ -37,8 +37,8 @@ class Check:
     applies_to: str = ""  # e.g. "surface annular, bore >= 18.75 in"
     message: str = ""
     unit: str = "s"
-    wording: str = ""  # issue 13: "shall" | "should" | "not known"; "" for a Limits sheet row
-    evidence: str = ""  # issue 13: "primary" | "secondary" | "none"; "" for a Limits sheet row
+    wording: str = ""  # "shall" | "should" | "not known"; "" for a Limits sheet row
+    evidence: str = ""  # "primary" | "secondary" | "none"; "" for a Limits sheet row
 
     @property
     def margin(self) -> float | None:
@@ -86,7 +86,7 @@ class PressureMargin:
     search_simulations: int
     governing_limit: float | None  # [s]
     message: str = ""
-    # issue 14: the closing-time curve's runs the search bracketed with (not run again)
+    # the closing-time curve's runs the search bracketed with (not run again)
     search_reused: int = 0
 
     @property
@@ -151,7 +151,7 @@ class ShearMethodRow:
     reaches_at_regulator: bool
     reaches_at_minimum_operating: bool | None  # None: no bank modelled
     selected: bool
-    constants: str = ""  # issue 13: the constants used, with the bulletin and revision
+    constants: str = ""  # the constants used, with the bulletin and revision
 
 
 @dataclass(frozen=True)
@@ -160,7 +160,7 @@ class ShearCheck:
     rows: tuple[ShearMethodRow, ...]
     available_regulator_pressure: float  # [Pa]
     available_minimum_operating_pressure: float | None  # [Pa]
-    # the shear scenario's verdict (issue 10.1), and what the run says; the rows above
+    # the shear scenario's verdict, and what the run says; the rows above
     # are static, this is the simulation: "credited" (the quasi-static pressure holds the
     # shear), "credited_dynamic" (only by Solver.credit_dynamic_shear), "not_credited"
     # (sheared only by a transient surge), "not_sheared" (stalled), "" (not simulated)
@@ -220,7 +220,7 @@ class ScenarioAnswer:
     bank_at_end: float | None = None
     end_event: str = ""  # "closed" | "stalled" | "horizon" | ...
     droop: str = ""  # why the supply is below its set point at those moments ("" if not)
-    # issue 12 (session 4): eq. 48/49 again at the simulated close's peak close-line flow,
+    # eq. 48/49 again at the simulated close's peak close-line flow,
     # with the line losses at that flow (None: the run has no close-line flow)
     simulated_flow: float | None = None  # [m^3/s]
     quasi_static_at_simulated_flow: float | None = None  # [Pa]
@@ -251,8 +251,8 @@ class ScenarioAnswer:
 
 @dataclass(frozen=True)
 class OperatorPressureCheck:
-    """The highest simulated close-chamber pressure against the operator's rated pressure
-    (issue 12.7). ``rated_pressure`` None: the workbook gives no rating, so the peak is
+    """The highest simulated close-chamber pressure against the operator's rated pressure.
+    ``rated_pressure`` None: the workbook gives no rating, so the peak is
     not checked (``passed`` None; no standard gives a rating to assume). ``assumed`` is
     kept for results.json and is always False."""
 

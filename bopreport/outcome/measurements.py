@@ -1,4 +1,4 @@
-"""The Measurements sheet and `bopreport calibrate` as typed objects (issue 16): each run
+"""The Measurements sheet and `bopreport calibrate` as typed objects: each run
 against the model, and the fit. SI throughout.
 """
 

@@ -1,5 +1,5 @@
 """The accumulator as typed objects: the bank check of one function, the stack's sizing by
-every method (issue 13), and the 30 CFR 250.731(a)(4)/(5) quantities. SI throughout.
+every method, and the 30 CFR 250.731(a)(4)/(5) quantities. SI throughout.
 """
 
 from __future__ import annotations
@@ -256,7 +256,7 @@ class BankCheck:
 
 @dataclass(frozen=True)
 class AccumulatorSizing:
-    """The stack's accumulator sizing by every method, side by side (issue 13)."""
+    """The stack's accumulator sizing by every method, side by side."""
 
     functions: tuple[SizingFunction, ...]
     rows: tuple[SizingRow, ...]

@@ -1,4 +1,4 @@
-"""The Uncertainty sheet's study as typed objects (issue 15): spreads, exceedance
+"""The Uncertainty sheet's study as typed objects: spreads, exceedance
 probabilities, sensitivities per closing scenario. SI throughout.
 """
 

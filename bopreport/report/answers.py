@@ -1,4 +1,4 @@
-"""The one answer on the regulator pressure, in words and the user's units (issue 12.1).
+"""The one answer on the regulator pressure, in words and the user's units.
 
 :class:`~bopreport.outcome.ScenarioAnswer` is computed once (``compliance.answers``);
 this module writes it for page 1, the margins section, the stall statement and the
@@ -208,7 +208,7 @@ def stall_statements(build: BuildResult) -> dict[str, str]:
 
 _CAVITATION = re.compile(r"^cavitation: .*? between t = ([0-9.]+) s")
 # simulation.diagnostics.cavitation_warnings' text (SI, kept so in results.json): the
-# report and the CLI restate it in the user's pressure unit (issue 12, C4)
+# report and the CLI restate it in the user's pressure unit
 _CAVITATION_SI = re.compile(
     r"^cavitation: the (?P<node>.+?) fell below (?P<limit>[0-9.]+) kPa absolute "
     r"between t = (?P<t0>[0-9.]+) s and (?P<t1>[0-9.]+) s, to (?P<low>[0-9.]+) kPa absolute "
@@ -241,7 +241,7 @@ def cavitation_text(message: str) -> str:
 def annotate_warning(warning: str, results: Mapping[str, Result]) -> str:
     """A scenario's cavitation warning that starts after the rams met (or the ram was
     fully open) says so first: the ram is at its end stop, so it does not move the
-    closing time, and the seal time depends on the close chamber alone (issue 12.7).
+    closing time, and the seal time depends on the close chamber alone.
     The pressures are restated in the user's unit (:func:`cavitation_text`)."""
     sid, sep, message = warning.partition(": ")
     r = results.get(sid) if sep else None
@@ -293,7 +293,7 @@ def check_message(c: Check, statements: Mapping[str, str]) -> str:
 
 
 def no_seal_statement(result: Result, a: ScenarioAnswer | None) -> str:
-    """Why a ram that closed has no seal time, in the user's units (issue 12.1)."""
+    """Why a ram that closed has no seal time, in the user's units."""
     p = result.series.get("p_close_chamber")
     if result.seal_pressure is None or p is None or not len(p):
         return result.message

@@ -86,7 +86,7 @@ class ReportContext:
     research_options: tuple[str, ...]  # options that make the result less conservative
     checks: tuple[CheckRow, ...]
     checks_empty: str
-    limit_set: str  # issue 13: the set checked and why
+    limit_set: str  # the set checked and why
     any_secondary: bool
     secondary_note: str
     scenarios: tuple[ScenarioRow, ...]
@@ -99,7 +99,7 @@ class ReportContext:
     shear_absent: str
     accumulator: tuple[AccumulatorRow, ...]
     accumulator_absent: str
-    # issue 13: 30 CFR 250.731(a)(4)/(5) quantities; stack sizing
+    # 30 CFR 250.731(a)(4)/(5) quantities; stack sizing
     precharge_margin_source: str
     regulatory: standards.RegulatoryBlock | None
     sizing: standards.SizingBlock | None
@@ -118,21 +118,21 @@ class ReportContext:
     build_warnings: tuple[str, ...]
     # (7) sign-off
     signoff: tuple[SignOff, ...]
-    # the Uncertainty sheet's study (issue 15); None without one
+    # the Uncertainty sheet's study; None without one
     uncertainty: unc.UncertaintySection | None = None
     quantile_cells: tuple[str, ...] = ()  # the checks table's second column, per check
-    # the Measurements sheet (issue 16); None without one
+    # the Measurements sheet; None without one
     measurements: meas.MeasurementsSection | None = None
-    # issue 12.2: page 1's conditions and answers, the revisions, the circuit schematic;
-    # issue 12.7: the operator-pressure statement
+    # page 1's conditions and answers, the revisions, the circuit schematic;
+    # the operator-pressure statement
     conditions: tuple[summary.Condition, ...] = ()
     answers: tuple[summary.AnswerRow, ...] = ()
     revisions: tuple[summary.RevisionRow, ...] = ()
     schematic_uri: str = ""
     operator: str = ""
     operator_class: str = ""
-    required_volume_note: str = ""  # issue 12.7: what "Required volume" is
-    # issue 12 (session 4): what each figure answers (report.labels)
+    required_volume_note: str = ""  # what "Required volume" is
+    # what each figure answers (report.labels)
     limit_sources: tuple[CheckRow, ...] = ()
     seal_floor_note: str = ""
     accumulator_scope: str = ""
@@ -221,7 +221,7 @@ def _build_context(build: BuildResult) -> ReportContext:
     checks = tuple(sections.check_row(c) for c in build.checks)
     statements = ans.stall_statements(build)
     # a stalled scenario's checks point at its one stall statement (section 1) instead of
-    # repeating the solver's SI message (issue 12.1)
+    # repeating the solver's SI message
     checks = tuple(
         dataclasses.replace(row, message=ans.check_message(c, statements))
         for row, c in zip(checks, build.checks, strict=True)

@@ -57,7 +57,7 @@ _NUMERIC = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
 
 
 # SI unit -> (scaled SI unit, factor, below which the unscaled one is kept): the SI column
-# reads "68.9476 MPa", not "6.89476e+07 Pa" (issue 12.3)
+# reads "68.9476 MPa", not "6.89476e+07 Pa"
 _SCALED = {
     "Pa": (("MPa", 1.0e6, 1.0e5), ("kPa", 1.0e3, 1.0e3)),
     "N": (("kN", 1.0e3, 1.0e3),),
@@ -90,7 +90,7 @@ _LONG_INTEGER = re.compile(r"-?\d{6,}(\.0*)?")
 
 def _entered_text(entered: str) -> str:
     """The value as entered; a long whole number gets thousands separators so that
-    ``1830000000`` reads ``1,830,000,000`` (the same number, issue 12.3)."""
+    ``1830000000`` reads ``1,830,000,000`` (the same number)."""
     if _LONG_INTEGER.fullmatch(entered.strip()):
         return f"{int(float(entered)):,}"
     return entered
@@ -175,7 +175,7 @@ def input_sheets(build: BuildResult) -> tuple[InputSheet, ...]:
             blank_columns = tuple(
                 header[i].split(" [")[0] for i in sorted(_blank_columns(header, entered))
             )
-        # the model's table only where it differs from the entered one (issue 12.8: no
+        # the model's table only where it differs from the entered one (no
         # duplicated tables): segments with a count, components given by Cv
         if es.name == "Piping" and _column_used(es.table, "count", "1"):
             tables.append(_piping_si(params))
@@ -203,7 +203,7 @@ def input_sheets(build: BuildResult) -> tuple[InputSheet, ...]:
             )
         else:
             empty = ""
-        # issue 12.8: a default is listed once, with its value, in section 4.1
+        # a default is listed once, with its value, in section 4.1
         rows = tuple(_input_row(r) for r in es.rows if not _unused(r) and not r.default_used)
         unused = tuple(r.key for r in es.rows if _unused(r)) + blank_columns
         sheets.append(

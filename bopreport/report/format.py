@@ -82,7 +82,7 @@ def fmt_datetime(iso: str) -> str:
 
 
 # ----------------------------------------------------------------- the user's units
-# Issue 12.3: each quantity in the unit the user entered, the other field unit beside it.
+# each quantity in the unit the user entered, the other field unit beside it.
 # The report and the CLI set the preference once (:func:`user_units`) from the workbook;
 # the formatters below read it, so a table, a caption and a message agree.
 

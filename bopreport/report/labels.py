@@ -1,4 +1,4 @@
-"""What a figure answers, said beside it (issue 12, session 4): labels that keep two
+"""What a figure answers, said beside it: labels that keep two
 numbers answering different questions from reading as a contradiction, and a result that
 restates an input from reading as a finding. Finished strings in the user's units.
 """

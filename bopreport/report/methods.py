@@ -123,13 +123,13 @@ def _settings(xs: SolverSettings) -> tuple[Field, ...]:
     )
     return (
         Field("Integrator", f"scipy solve_ivp, method {xs.method}, analytic Jacobian"),
-        # plain decimals, no e-notation for ordinary values (issue 12.3)
+        # plain decimals, no e-notation for ordinary values
         Field("Relative tolerance", plain(xs.rtol, 2)),
         Field("Absolute tolerance", f"{plain(xs.atol_scale, 2)} x each state's scale"),
         Field("Time horizon", horizon),
         Field("Computer time allowed per simulation", fmt_time(xs.max_wall_time)),
         Field("Right-hand-side evaluations allowed", f"{xs.max_rhs_evaluations:,}"),
-        # issue 10.2: which line model ran (Solver.line_segments)
+        # which line model ran (Solver.line_segments)
         Field(
             "Line model",
             "lumped: one rigid column per line"
@@ -175,7 +175,7 @@ def _stat(key: str, value: Any) -> Field:
 
 
 def _seal_criterion(params: Parameters, build: BuildResult) -> str:
-    """Which seal criterion the closing runs used, with its figures (issue 11.1)."""
+    """Which seal criterion the closing runs used, with its figures."""
     sup = params.supply
     run = next((r for r in build.scenarios.values() if r.seal_pressure is not None), None)
     if run is None:

@@ -57,7 +57,7 @@ _EVENT_DASH: dict[str, Any] = {
     "severed": (0, (6, 1.5, 1, 1.5, 1, 1.5)),
     "closed": (0, (4, 2)),
     "sealed": (0, (1, 1.5)),
-    "stalled": (0, (8, 2)),  # issue 12.8: the stall is in the event key too
+    "stalled": (0, (8, 2)),  # the stall is in the event key too
 }
 _EVENT_KEY = {
     "contact": "\u2013\u00b7\u2013",
@@ -462,5 +462,5 @@ def build_figures(build: BuildResult) -> dict[str, Figure]:
             minimum=minima.get(curve.scenario),
             required=required.get(curve.scenario),
         )
-    figures |= measurement_figures(build.measurements)  # issue 16
+    figures |= measurement_figures(build.measurements)
     return figures | uncertainty_figures(build.uncertainty)

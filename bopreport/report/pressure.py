@@ -149,7 +149,7 @@ class ShearRow:
     at_minimum: str
     at_minimum_class: str
     selected: str
-    constants: str = ""  # issue 13: constants, bulletin and revision used
+    constants: str = ""  # constants, bulletin and revision used
 
 
 @dataclass(frozen=True)
@@ -181,7 +181,7 @@ _SIMULATED_SHEAR = {
 
 
 def credited_text(c: ShearCredit) -> str:
-    """compliance.checks' words for a credited shear, in the user's units (issue 12.3)."""
+    """compliance.checks' words for a credited shear, in the user's units."""
     speed = (
         f", steadily up to {fmt_len(c.quasi_static_speed, 3)}/s"
         if c.quasi_static_speed is not None
@@ -256,7 +256,7 @@ class MarginLine:
 
 @dataclass(frozen=True)
 class MarginTable:
-    """Section 2.1 as one table: the closing scenarios side by side (issue 12.8: fewer
+    """Section 2.1 as one table: the closing scenarios side by side (fewer
     pages, and the two answers of a scenario read across the same rows)."""
 
     scenarios: tuple[str, ...]

@@ -1,4 +1,4 @@
-"""A schematic of the hydraulic circuit as an inline SVG (issue 12.2): supply -> SPM valve
+"""A schematic of the hydraulic circuit as an inline SVG: supply -> SPM valve
 -> close line -> close chamber, open chamber -> open line -> SPM valve -> vent, each line
 with its length, bores and fittings from the Piping and Components sheets.
 

@@ -232,7 +232,7 @@ def scenario_rows(
 ) -> tuple[list[ScenarioRow], list[Field], list[str]]:
     """The scenario table, the stall statements and the not-run statements.
 
-    ``statements``: scenario id -> the stall statement in the user's units (issue 12.1),
+    ``statements``: scenario id -> the stall statement in the user's units,
     printed instead of the solver's message.
     """
     statements = statements or {}
@@ -244,13 +244,13 @@ def scenario_rows(
             label = "Not credited" if r.status == "NOT CREDITED" else "Stall"
             why = statements.get(r.id) or r.message or "the ram did not close"
             stalls.append(Field(label, f"{r.title}: {why}"))
-        elif r.status == "closed, no seal-off" and r.id in statements:  # issue 12.1
+        elif r.status == "closed, no seal-off" and r.id in statements:
             stalls.append(Field("No seal", f"{r.title}: {statements[r.id]}"))
         elif c is not None and c.dynamic_credit:  # said beside the stalls
             stalls.append(Field("Credited by the research option only", f"{r.title}: {r.message}"))
     not_run = []
     for sid, reason in build.skipped.items():
-        # pipeline.run_scenarios' reason starts "not run: ...": said once (issue 12.8)
+        # pipeline.run_scenarios' reason starts "not run: ...": said once
         said = reason if reason.lower().startswith("not run") else f"not run: {reason}"
         not_run.append(f"{scenario_title(sid)}: {said}")
         rows.append(_not_run_row(sid, reason))
@@ -325,7 +325,7 @@ class PlotSection:
 
 # figure kind -> its css class: the response is drawn at 2/3 of the text width and the
 # other figures of a scenario narrower, so that a response and the scenario's force
-# breakdown stand on one page (issue 12.8: no half-empty figure pages)
+# breakdown stand on one page (no half-empty figure pages)
 _FIGURE_CSS = {"response": "response"}
 
 

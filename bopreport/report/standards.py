@@ -1,4 +1,4 @@
-"""Report rows for issue 13: the 30 CFR 250.731(a)(4)/(5) quantities and the stack's
+"""Report rows for the 30 CFR 250.731(a)(4)/(5) quantities and the stack's
 accumulator sizing by every method, as finished strings (see :mod:`.sections`)."""
 
 from __future__ import annotations

@@ -60,8 +60,8 @@ def _style() -> Iterator[None]:
 
 
 def _new_figure(height_in: float, layout: str | None = "constrained") -> Figure:
-    """A figure of the text width; ``layout=None`` for :func:`fixed_layout` (issue 14:
-    constrained layout draws the figure once more to measure it, 40 % of its cost)."""
+    """A figure of the text width; ``layout=None`` for :func:`fixed_layout`
+    (constrained layout draws the figure once more to measure it, 40 % of its cost)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -118,7 +118,7 @@ PAD_IN = 3.0 / 72.0  # [in] around each panel's decorations (constrained layout'
 def measured_layout(fig: Figure, axes: Any) -> None:
     """Place the panels of a one-column figure so that each one's decorations (tick
     labels, axis labels, title, a secondary axis) just fit, measured once on the default
-    placement; what constrained layout gives these figures (issue 14: constrained
+    placement; what constrained layout gives these figures (constrained
     layout measures twice and solves for the grid, about half of such a figure's cost)."""
     import matplotlib
 

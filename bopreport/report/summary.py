@@ -1,4 +1,4 @@
-"""Page 1 (issue 12.2): the conditions the verdict holds under, the per-scenario answer
+"""Page 1: the conditions the verdict holds under, the per-scenario answer
 (closing and seal time, limit, margin, the pressure needed), the revision history and the
 operator-pressure check, as finished strings in the user's units.
 """
@@ -341,7 +341,7 @@ def operator_text(op: OperatorPressureCheck | None) -> tuple[str, str]:
 
 
 def required_volume_note(build: BuildResult) -> str:
-    """What the accumulator table's required volume is (issue 12.7), with its terms."""
+    """What the accumulator table's required volume is, with its terms."""
     if not build.accumulator:
         return ""
     closes = [

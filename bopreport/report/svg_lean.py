@@ -1,6 +1,6 @@
 """The report's copy of a matplotlib SVG with the structure WeasyPrint need not walk.
 
-Issue 14: WeasyPrint draws an SVG node by node, each with its own graphics state save and
+WeasyPrint draws an SVG node by node, each with its own graphics state save and
 restore and a style cascade into its children; matplotlib wraps every artist in a group
 that carries only an ``id`` (``<g id="xtick_3">``, ``<g id="line2d_7">``) or nothing, about
 half of a figure's nodes. :func:`lean_svg` unwraps those groups (their children take their

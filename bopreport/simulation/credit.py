@@ -1,4 +1,4 @@
-"""The conservative shear verdict (issue 10.1): credit a shear only if the pressure
+"""The conservative shear verdict: credit a shear only if the pressure
 available quasi-statically at the close chamber holds the peak shear force.
 
 The lines of the model are rigid columns. At pipe contact the moving fluid is stopped

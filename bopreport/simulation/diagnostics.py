@@ -100,7 +100,7 @@ def _done_message(m: Model, end: RunEnd) -> str:
 
 
 def _no_seal(end: RunEnd) -> str:
-    """Why a closed ram has no seal time, in words with the numbers (issue 11.1)."""
+    """Why a closed ram has no seal time, in words with the numbers."""
     p_now = float(end.y_final[2])
     need = end.seal_pressure or 0.0
     text = (

@@ -1,4 +1,4 @@
-"""The compiled kernel's side of the studies' lean solve (issue 14, session 5).
+"""The compiled kernel's side of the studies' lean solve.
 
 :mod:`bopreport.simulation.kernel` evaluates the model's right-hand side and Jacobian in
 machine code; in the lean solve most of the remaining time was Python around them: the

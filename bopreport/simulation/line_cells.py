@@ -1,4 +1,4 @@
-"""The cells of a segmented line (issue 10 item 2): each line cut into N cells of equal
+"""The cells of a segmented line: each line cut into N cells of equal
 length, with each cell's inertance, losses, head, volume, wall compliance and impedance.
 
 :mod:`bopreport.simulation.segmented` assembles them into the staggered grid; its

@@ -241,7 +241,7 @@ def chamber_pressures(
     return source_pressure - sum(t.pressure for t in inlet), sum(f for _, f, _ in loads) / A
 
 
-# ------------------------------------------------------------------ seal-off (issue 11.1)
+# ------------------------------------------------------------------ seal-off
 #
 # The seal pressure is a fixed close-chamber pressure, a property of the ram and the
 # well, not of the regulator: given, or the OEM's MOPFLPS plus the well pressure over the

@@ -43,7 +43,7 @@ from bopreport.simulation.state import State
 # came to rest short of it with too little force to go on (stalled), or the time
 # horizon came first (horizon); not_credited: the simulated ram sheared the pipe and
 # closed, but only through a transient surge the quasi-static pressure cannot hold
-# (issue 10.1), so the close is not counted (ShearCredit says by how much).
+#, so the close is not counted (ShearCredit says by how much).
 Termination = Literal["closed", "opened", "stalled", "horizon", "not_credited"]
 
 

@@ -1,6 +1,6 @@
 """Lines as wave-carrying conduits: each line split into N cells on a staggered grid.
 
-The option ``SolverSettings.line_segments = N > 1`` (issue 10 item 2). Every non-empty
+The option ``SolverSettings.line_segments = N > 1``. Every non-empty
 line of the circuit (:mod:`bopreport.simulation.lines` names them a supply, b pressurised,
 c return, d vent) is cut into N cells of equal length. Each cell carries one flow state
 (its inertance and loss); each joint between two cells is a pressure node holding half of
@@ -52,7 +52,7 @@ from bopreport.simulation.lines import FACE_IMPEDANCE, line_flow
 from bopreport.simulation.model import Model
 from bopreport.simulation.scenarios import Scenario
 
-# Convergence rule for N (issue 10.2): double N until the closing time moves less than
+# Convergence rule for N: double N until the closing time moves less than
 # this fraction (docs/model.md "Lines as wave-carrying conduits").
 CONVERGENCE = 1.0e-3
 MAX_SEGMENTS = 256

@@ -234,7 +234,7 @@ def _integrate(
             f"{sc.id}: a start state needs the lumped line model (line_segments = 1)"
         )
     try:
-        # issue 10.2: N > 1 cells per line is the segmented (wave-carrying) model
+        # N > 1 cells per line is the segmented (wave-carrying) model
         if settings.line_segments <= 1:
             model = Model(params, sc, start)
         else:
@@ -246,7 +246,7 @@ def _integrate(
         raise SimulationError(f"time horizon must be positive, got {horizon}")
     atol = settings.atol_scale * model.scales()
     soft = FALLBACK_RHS if method != FALLBACK_METHOD else None
-    # a fixed close-chamber pressure (issue 11.1), never one that follows the supply
+    # a fixed close-chamber pressure, never one that follows the supply
     seal = seal_criterion(model.params) if model.closing else None
     # the lean solve steps on scipy internals (fenced in _scipy_fast) when they are as
     # checked, else with the public solve_ivp: the same steps and events either way
@@ -390,7 +390,7 @@ class _Run:
         self.steps = 0
         self.closing_time: float | None = None
         self.seal_time: float | None = None
-        # a fixed close-chamber pressure (issue 11.1), never one that follows the supply
+        # a fixed close-chamber pressure, never one that follows the supply
         # (_integrate passes it: a closing's is never None)
         if seal is None and model.closing:
             seal = seal_criterion(model.params)
@@ -411,7 +411,7 @@ class _Run:
         self, t0: float, t1: float, y0: np.ndarray, events: list, tail: bool = False
     ) -> object:
         scale = max(1.0, TAIL_RTOL / self.rtol) if tail else 1.0
-        # issue 14: the lean solve steps with stepper.integrate (solve_ivp's loop, the
+        # the lean solve steps with stepper.integrate (solve_ivp's loop, the
         # same steps and events bit for bit, without its per-step numpy bookkeeping)
         kw = {}
         if self.stepping.fast:

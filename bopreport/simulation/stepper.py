@@ -1,6 +1,6 @@
 """The studies' integration loop: scipy's ``solve_ivp`` loop without its per-step numpy.
 
-Issue 14: on the compiled kernel the lean solve spent a quarter of its time in
+on the compiled kernel the lean solve spent a quarter of its time in
 ``solve_ivp``'s bookkeeping around the Fortran LSODA, most of it in
 ``find_active_events`` (ten small-array numpy operations a step to compare the event
 functions' signs) and in keeping every step's state. :func:`integrate` drives the same

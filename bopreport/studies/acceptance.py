@@ -129,7 +129,7 @@ def compare(
     return tuple(out)
 
 
-# The inputs a FAT usually calibrates (issue 16): the report names those left as entered.
+# The inputs a FAT usually calibrates: the report names those left as entered.
 CANDIDATES = (
     "Friction.coulomb_force",
     "Components.loss_factor",

@@ -1,4 +1,4 @@
-"""Fit the inputs nobody can measure on a drawing to an acceptance test (issue 16).
+"""Fit the inputs nobody can measure on a drawing to an acceptance test.
 
 The shape is pvlib's ``iam.fit``: a model (:func:`~bopreport.studies.acceptance.simulate_run`
 at each run's conditions), data (the Measurements runs), bounds and an initial guess

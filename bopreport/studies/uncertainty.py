@@ -53,7 +53,7 @@ QUANTILE_METHOD = "inverted_cdf"
 # 30-90 s and 250 MB) and then saves about 40 ms a sample, so a small study (the shipped
 # examples' 32 samples) stays on the Python reference, which gives the same bits
 KERNEL_MIN_SIMULATIONS = 200  # the empirical CDF's own quantile: always a sample value
-# Issue 14: from this many, the kernel when numba's disk cache already holds it (each
+# from this many, the kernel when numba's disk cache already holds it (each
 # worker checks; a cold cache leaves the worker on the Python reference, same bits):
 # loading costs a worker about 0.6 s and saves about 40 ms a simulation, so it pays
 # from about 16 simulations a worker (the shipped thesis case's 76 on two processes)

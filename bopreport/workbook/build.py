@@ -31,8 +31,8 @@ SOURCES: dict[type, tuple[str, dict[str, str]]] = {
     P.Segment: ("Piping", {"name": "segment"}),
     P.Component: ("Components", {"name": "component"}),
     P.Limit: ("Limits", {}),
-    P.StackFunction: ("Functions", {}),  # issue 13
-    P.MeasuredRun: ("Measurements", {"trace": "trace_file"}),  # issue 16
+    P.StackFunction: ("Functions", {}),
+    P.MeasuredRun: ("Measurements", {"trace": "trace_file"}),
     # the stack (contract section 5)
     P.Bank: ("Banks", {"name": "bank"}),
     P.Regulator: ("Regulators", {"name": "regulator"}),

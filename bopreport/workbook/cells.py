@@ -509,7 +509,7 @@ def _check_slip(
 def in_unit(si: float, item: Key | Column, unit: str | None, sig: int = 6) -> str:
     """An SI value shown in the unit the user entered (SI when there is none), to six
     figures (a bound stays exact) and in exponent form only for extreme magnitudes
-    (units.quantity_text, issue 12.3)."""
+    (units.quantity_text)."""
     if unit and item.dimension != "dimensionless":
         return quantity_text(si, unit, item.dimension, sig)
     return plain(si, sig)
@@ -535,7 +535,7 @@ def usual_warning(
     lo, hi = item.usual
     if not ((lo is not None and si < lo) or (hi is not None and si > hi)):
         return None
-    # a usual range is a rough band: four figures ("0.7874 in .. 7.874 in", issue 12.3)
+    # a usual range is a rough band: four figures ("0.7874 in .. 7.874 in")
     rng = " .. ".join(in_unit(b, item, unit or None, 4) if b is not None else "" for b in (lo, hi))
     return Issue(
         "warning",

@@ -1,5 +1,5 @@
 """Rules on the elevation changes of the Piping sheet: the hydrostatic heads they put on
-the chambers must be ones a real circuit can have (issue 11 item 2).
+the chambers must be ones a real circuit can have.
 
 Sign convention (parameters.py): ``elevation_change`` is the rise of a run in its line's
 flow direction (supply -> SPM valve -> close chamber; open chamber -> SPM valve -> vent).

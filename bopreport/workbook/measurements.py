@@ -1,4 +1,4 @@
-"""The Measurements and Calibration sheets (issue 16): each row checked with its cells.
+"""The Measurements and Calibration sheets: each row checked with its cells.
 
 A Measurements row is one acceptance-test run; its trace file is read here, with the
 workbook's guards (:mod:`bopreport.workbook.traces`). A Calibration row names a

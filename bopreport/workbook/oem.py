@@ -1,5 +1,5 @@
 """Cross-key rules on the OEM's figures: its closing ratio and fluid volumes against the
-geometry (issue 12.6), and the Cameron EB 702 D constants of the shear method (issue 13).
+geometry, and the Cameron EB 702 D constants of the shear method.
 
 Split from rules.py by concern, in its style: each rule is a small function of the
 :class:`~bopreport.workbook.context.Context`, naming both values with their cells.

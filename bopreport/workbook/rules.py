@@ -155,7 +155,7 @@ def regulator_within_charge(c: Context) -> list[Issue]:
     return _ordered(c, "warning", _REGULATOR, operator.le, _CHARGE, "is above", why)
 
 
-# issue 12.1: a set point the bank cannot hold through the stroke
+# a set point the bank cannot hold through the stroke
 _GAS_EXPONENT = {"adiabatic": 1.4, "real_adiabatic": 1.4}  # else isothermal, n = 1
 
 
@@ -557,7 +557,7 @@ def spm_valve_on_function_lines(c: Context) -> list[Issue]:
     return out
 
 
-# --------------------------------------------------------------------------- issue 13
+# ------------------------------------------------------------------ stack sizing and OEM
 
 
 def functions_rows(c: Context) -> list[Issue]:
@@ -627,7 +627,7 @@ RULES: tuple[Rule, ...] = (
     component_on_piped_line,
     spm_valve_on_function_lines,
     functions_rows,
-    # issue 12.6 / 13: the OEM's figures against the geometry, the EB 702 D constants
+    # the OEM's figures against the geometry, the EB 702 D constants
     *oem.RULES,
 )
 

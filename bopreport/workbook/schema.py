@@ -212,7 +212,7 @@ CHOICE_SYNONYMS: dict[str, str] = {
 }
 
 PARAMETER_HEADER = ("Parameter", "Value", "Unit", "Note", "Source")
-# issue 12.6: Note is the template's help, Source the user's provenance (what the report
+# Note is the template's help, Source the user's provenance (what the report
 # prints). A workbook without a Source column (the older four-column format) is read too.
 NOTE_COLUMN, SOURCE_COLUMN = 4, 5
 POS = (0.0, None)
@@ -291,7 +291,7 @@ PROJECT = ParameterSheet(
         Key("prepared_by", "str", "Name of the preparer.", default=""),
         Key("checked_by", "str", "Name of the checker.", default=""),
         Key("date", "str", "Date of the calculation (text or a date cell).", default=""),
-        # issue 12.2: the report's revision-history table
+        # the report's revision-history table
         Key(
             "revision_history",
             "str",
@@ -300,7 +300,7 @@ PROJECT = ParameterSheet(
             "The current revision (revision, date, prepared_by, checked_by) is added last.",
             default="",
         ),
-        # issue 13: which shipped limits apply
+        # which shipped limits apply
         Key(
             "limit_set",
             "choice",
@@ -561,7 +561,7 @@ SUPPLY = ParameterSheet(
             valid=(0.0, 1.0),
             open_low=True,
         ),
-        # issue 13: the temperature range of the API 16D 3rd ed. Annex C sizing
+        # the temperature range of the API 16D 3rd ed. Annex C sizing
         Key(
             "sizing_temperature_low",
             "float",
@@ -580,7 +580,7 @@ SUPPLY = ParameterSheet(
             default=None,
             valid=(173.15, 423.15),
         ),
-        # issue 11.1 / 13: the OEM's seal criterion
+        # the OEM's seal criterion
         Key(
             "mopflps",
             "float",
@@ -716,7 +716,7 @@ CYLINDER = ParameterSheet(
             default=0.0,
             valid=(0.0, None),
         ),
-        # issue 12.6: the OEM's figures, checked against the geometry above (not used by
+        # the OEM's figures, checked against the geometry above (not used by
         # the model, which takes the geometry): workbook.oem.geometry_matches_oem
         Key(
             "closing_ratio",
@@ -755,7 +755,7 @@ CYLINDER = ParameterSheet(
             open_low=True,
             source="OEM data sheet ('fluid requirements')",
         ),
-        # issue 12.7: the peak chamber pressure is checked against it
+        # the peak chamber pressure is checked against it
         Key(
             "operator_rated_pressure",
             "float",
@@ -1164,7 +1164,7 @@ SOLVER = ParameterSheet(
             default=2_000_000,
             valid=(1000, 100_000_000),
         ),
-        # issue 11 item 4: the whole build's budget
+        # the whole build's budget
         Key(
             "max_build_time",
             "float",
@@ -1177,7 +1177,7 @@ SOLVER = ParameterSheet(
             open_low=True,
             source="default 10 min (the thesis case builds in about 20 s); at most 1 h",
         ),
-        # issue 10.1: research option, off by default
+        # research option, off by default
         Key(
             "credit_dynamic_shear",
             "bool",
@@ -1187,7 +1187,7 @@ SOLVER = ParameterSheet(
             choices=("yes", "no"),
             default=False,
         ),
-        # issue 10.2: the segmented (wave-carrying) line model, off by default
+        # the segmented (wave-carrying) line model, off by default
         Key(
             "line_segments",
             "int",
@@ -1244,7 +1244,7 @@ PIPING = TableSheet(
             default=0.0,
         ),
         Column("count", "int", "Number of identical runs in series.", default=1, valid=(1, 10000)),
-        # issue 10.2: wall compliance, used by the segmented line model
+        # wall compliance, used by the segmented line model
         # (Solver.line_segments > 1); blank: a rigid wall, its compliance taken as part
         # of Fluid.bulk_modulus
         Column(
@@ -1366,7 +1366,7 @@ LIMITS = TableSheet(
 )
 
 
-# ------------------------------------------------------ uncertainty and study (issue 15)
+# ------------------------------------------------------ uncertainty and study
 # Optional: with an Uncertainty row, build also runs bopreport.studies.uncertainty (a
 # one-at-a-time sensitivity and a Latin-hypercube sample of all rows together).
 
@@ -1436,7 +1436,7 @@ UNCERTAINTY = TableSheet(
     required=False,
 )
 
-# ------------------------------------------------ measurements and calibration (issue 16)
+# ------------------------------------------------ measurements and calibration
 # Optional: a Measurements row is one acceptance-test run (FAT/SAT); build compares the
 # model with it, `bopreport calibrate` fits the Calibration rows' parameters to it
 # (bopreport.studies.calibration). The fit's weights are keys of the Study sheet.
@@ -1620,7 +1620,7 @@ PARAMETER_SHEETS: tuple[ParameterSheet, ...] = (
     SOLVER,
     STUDY,
 )
-# ---------------------------------------------------------------- issue 13: Functions
+# ---------------------------------------------------------------- Functions
 FUNCTIONS = TableSheet(
     "Functions",
     "Optional: every function on the same accumulator bank (annulars, rams, valves, "
@@ -1941,7 +1941,7 @@ SEQUENCES = TableSheet(
 )
 
 TABLE_SHEETS: tuple[TableSheet, ...] = (PIPING, COMPONENTS, LIMITS, FUNCTIONS, UNCERTAINTY)
-TABLE_SHEETS += (MEASUREMENTS, CALIBRATION)  # issue 16
+TABLE_SHEETS += (MEASUREMENTS, CALIBRATION)
 TABLE_SHEETS += (BANKS, REGULATORS, SEQUENCES)  # the stack, contract section 5
 STACK_SHEETS = ("Banks", "Regulators", "Sequences")
 ALL_SHEET_NAMES = tuple(s.name for s in PARAMETER_SHEETS + TABLE_SHEETS)
@@ -1962,7 +1962,7 @@ def table_sheet(name: str) -> TableSheet:
 
 
 def _shown_unit(item: Key | Column, unit: str | None) -> str | None:
-    """The unit a range or default is shown in: ``unit``, else SI (issue 12.3)."""
+    """The unit a range or default is shown in: ``unit``, else SI."""
     if item.dimension == "dimensionless" or not unit or unit == "-":
         return None
     return unit if is_unit_of(unit, item.dimension) else None
@@ -1977,7 +1977,7 @@ def _fmt_bound(value: float | None, item: Key | Column, unit: str | None) -> str
 
 def describe_range(item: Key | Column, unit: str | None = None) -> str:
     """Human-readable valid range, e.g. '> 0 m' or '0 <= x <= 30000 psi': in ``unit``
-    when given (the row's unit; issue 12.3), else in SI."""
+    when given (the row's unit), else in SI."""
     lo, hi = item.valid
     shown = _shown_unit(item, unit)
     label = shown or SI_DISPLAY.get(item.dimension, "")

@@ -33,7 +33,7 @@ from bopreport.workbook.reader import MAX_ROWS, RawSheet, RawWorkbook, cell_ref
 from bopreport.workbook.visibility import formula_issue, hidden_issues
 
 _HEADER = re.compile(r"^\s*([A-Za-z][A-Za-z0-9_ ]*?)\s*(?:\[\s*(.*?)\s*\])?\s*$")
-# Free text beside a table's data (issue 12.6: every table sheet of the template has a
+# Free text beside a table's data (every table sheet of the template has a
 # note and a source column): echoed in the report, never interpreted.
 _NOTE_COLUMNS = ("note", "notes", "comment", "comments", "source", "sources")
 _HEADER_SEARCH_ROWS = 30  # a header pushed down further than this is not looked for

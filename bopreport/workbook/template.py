@@ -31,7 +31,7 @@ HEADER_FONT = Font(bold=True, color="FFFFFF")
 KEY_FILL = PatternFill("solid", fgColor="D9E1F2")
 HELP_FONT = Font(italic=True, color="595959")
 TABLE_ROWS_EDITABLE = 200
-FREE_TEXT = ("note", "source")  # issue 12.6: the free-text columns of every table sheet
+FREE_TEXT = ("note", "source")  # the free-text columns of every table sheet
 
 
 @dataclass(frozen=True)
@@ -46,7 +46,7 @@ class Entry:
 
 def _note(item: S.Key | S.Column) -> str:
     parts = [item.description]
-    # issue 12.3: the default and range in the row's own unit (the unit the template offers)
+    # the default and range in the row's own unit (the unit the template offers)
     default = S.describe_default(item, item.unit)
     parts.append("Required." if default == "required" else f"Default: {default}.")
     rng = S.describe_range(item, item.unit)

@@ -79,7 +79,7 @@ def validate_raw(raw: RawWorkbook) -> LoadedWorkbook:
     tables = {s.name: read_table_sheet(s, sheets[s.name], issues) for s in S.TABLE_SHEETS}
     rules.check(params, tables, issues)
     inputs = uncertainty.check(params, tables, issues)
-    acceptance = measurements.check(params, tables, raw.path, issues)  # issue 16
+    acceptance = measurements.check(params, tables, raw.path, issues)
     files = stack_rules.check(params, tables, raw.path, issues, load_workbook)  # contract 5
     built = None
     if not any(i.severity == "error" for i in issues):

@@ -1,5 +1,5 @@
 """What a reviewer of the workbook does not see: a formula whose stored result is used,
-and hidden rows and columns whose values are read (issue 11 item 3). Hidden sheets and
+and hidden rows and columns whose values are read. Hidden sheets and
 external links are reported by sheets.match_sheets and validate.validate_raw."""
 
 from __future__ import annotations
