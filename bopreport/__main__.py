@@ -2,7 +2,7 @@
 
 Importing the command line takes a second or more (click, numpy, scipy, pint, openpyxl,
 the commands). A Ctrl-C in that second arrived before the CLI's own handler existed, so
-the user saw a KeyboardInterrupt traceback and the shell exit -2 instead of CONTRACT.md's
+the user saw a KeyboardInterrupt traceback and the shell exit -2 instead of docs/contract.md's
 one line and 130. :func:`run` imports the CLI inside a guard with the same words and exit
 code as the CLI's handler, which takes over once the import is done.
 """

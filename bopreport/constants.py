@@ -1,6 +1,6 @@
 """Unit constants and physical constants, each exact (by definition) and defined once.
 
-Imports nothing, so every layer may use it (ARCHITECTURE.md). Sources: NIST SP 811
+Imports nothing, so every layer may use it (the layers of the README's Layout). Sources: NIST SP 811
 (2008) appendix B for the customary units, CGPM 1901 for standard gravity, ISO 2533
 for the standard atmosphere.
 """

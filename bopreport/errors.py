@@ -1,4 +1,4 @@
-"""Errors that reach the user, each mapped to an exit code of CONTRACT.md sections 2 and 4.
+"""Errors that reach the user, each mapped to an exit code of docs/contract.md sections 2 and 4.
 
 Only the command line turns these into messages and exit codes; the library raises them.
 """
@@ -12,7 +12,7 @@ EXIT_OK = 0
 EXIT_NONCOMPLIANT = 1
 EXIT_INVALID_INPUT = 2
 EXIT_SIMULATION = 3
-EXIT_OUTPUT = 4  # CONTRACT.md section 4: the output could not be written
+EXIT_OUTPUT = 4  # docs/contract.md section 4: the output could not be written
 
 
 @dataclass(frozen=True)

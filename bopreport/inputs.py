@@ -1,7 +1,7 @@
 """What was entered, with its cells: the echo of the workbook that the report prints.
 
 The workbook package fills these; the report reads them and never the workbook package
-itself (ARCHITECTURE.md).
+itself (the layers of the README's Layout).
 """
 
 from __future__ import annotations

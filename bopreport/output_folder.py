@@ -1,4 +1,4 @@
-"""One build's folder as one set of files (CONTRACT.md sections 3 and 4).
+"""One build's folder as one set of files (docs/contract.md sections 3 and 4).
 
 A build's files are staged in a fresh folder beside the target,
 ``<parent>/.<name>.staging-<hex>/``, which ends with ``manifest.json`` (every file's

@@ -1,4 +1,4 @@
-"""Writing a build's files so that they appear whole or not at all (CONTRACT.md section 3).
+"""Writing a build's files so that they appear whole or not at all (docs/contract.md section 3).
 
 Single files: :func:`atomic_write_bytes` (and its text, JSON and CSV forms) write to a
 temporary file in the target's own folder, flush and fsync it, then ``os.replace`` it

@@ -487,7 +487,7 @@ def write_outputs(build: BuildResult, out_dir: str | Path, progress: Progress = 
         report.ReportAttachment(
             "results.json",
             results_bytes,
-            "Machine-readable results (CONTRACT.md section 3)",
+            "Machine-readable results (docs/contract.md section 3)",
             "Data",
         ),
     ]

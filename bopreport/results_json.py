@@ -1,4 +1,4 @@
-"""results.json and the ``bopreport simulate --json`` document (CONTRACT.md section 3).
+"""results.json and the ``bopreport simulate --json`` document (docs/contract.md section 3).
 
 Both are plain dicts of finished values; :func:`dumps` writes them. NaN and infinities
 become null so that the files parse everywhere.
@@ -45,7 +45,7 @@ def _not_run(sid: str, why: str) -> dict[str, Any]:
 
 
 def results_json(build: BuildResult) -> dict[str, Any]:
-    """results.json (CONTRACT.md section 3) with the extra sections the report uses."""
+    """results.json (docs/contract.md section 3) with the extra sections the report uses."""
     params = build.parameters
     scenarios = [r.to_dict() for r in build.scenarios.values()]
     scenarios += [_not_run(sid, why) for sid, why in build.skipped.items()]
@@ -68,7 +68,7 @@ def results_json(build: BuildResult) -> dict[str, Any]:
         "defaults_used": list(params.defaults_used),
         "warnings": list(build.warnings),
     }
-    if build.uncertainty is not None:  # the Uncertainty sheet's study (CONTRACT.md section 4)
+    if build.uncertainty is not None:  # the Uncertainty sheet's study (docs/contract.md section 4)
         doc["uncertainty"] = build.uncertainty.to_dict()
     if build.measurements is not None:  # the Measurements sheet
         doc["measurements"] = build.measurements.to_dict()

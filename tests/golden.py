@@ -1,6 +1,6 @@
 """Golden files: results.json and the CSVs of the three shipped examples, frozen.
 
-A refactor must leave them unchanged (ARCHITECTURE.md: "a refactor is proved by a
+A refactor must leave them unchanged (the README's Layout: "a refactor is proved by a
 golden diff"). ``created``, the input's path-dependent fields and solver wall times are
 dropped because they change on every run; everything else is compared to 1e-9 relative
 (a change in the sixth digit is a behaviour change, well above the 1e-15 that a
@@ -73,7 +73,7 @@ def _close(a: Any, b: Any) -> bool:
 def diff_json(new: Any, old: Any, path: str = "") -> list[str]:
     """Every place where ``old`` is missing from ``new`` or differs beyond the tolerance."""
     if isinstance(old, dict) and isinstance(new, dict):
-        # results.json may gain fields (CONTRACT.md); none may change or disappear
+        # results.json may gain fields (docs/contract.md); none may change or disappear
         out = [f"{path}.{k}: missing" for k in old if k not in new]
         for k in old.keys() & new.keys():
             out += diff_json(new[k], old[k], f"{path}.{k}")

@@ -1,7 +1,7 @@
 """Parameters objects built in code for the simulation tests and the benchmark.
 
 ``thesis_case()`` is the thesis's base model (tables 4-1 to 4-6, 1500 psi at the master
-regulator) in SI, with the unit errors of its tables corrected (MODEL.md section 6):
+regulator) in SI, with the unit errors of its tables corrected (docs/model.md section 8):
 the "ID [mm]" values 1 and 2 are inches, the roughness 0.03 / 0.05 is in mm. Where the
 thesis gives no value, the choice is stated beside it.
 
@@ -94,7 +94,7 @@ def drill_pipe_2_375_e75(**kw) -> DrillPipe:
 def thesis_circuit(hose_length: float = 31.0, hose_diameter: float = 1.0 * INCH) -> Circuit:
     """Lines of thesis tables 4-1, 4-4 and 4-5.
 
-    Table 4-1 sections A-D are conduits (MODEL.md section 6): A supply 500 m x 0.05 m,
+    Table 4-1 sections A-D are conduits (docs/model.md section 8): A supply 500 m x 0.05 m,
     B close 50 m x 0.1 m, C open 500 m x 0.05 m, D vent 50 m x 0.1 m, all level
     (the thesis: "zero inclination"). Their roughness is not given: 0.03 mm, the value
     of the thesis's steel pipe. Table 4-5 piping (1 in, 0.03 mm) and the 31 m hose
@@ -227,7 +227,7 @@ def simple_case(
     air: float | None = None,
 ) -> Parameters:
     """One close line, a short wide open line, no supply or vent line, no fittings,
-    no friction and no drag unless given: the closed-form limits of MODEL.md section 5.
+    no friction and no drag unless given: the closed-form limits (docs/model.md section 7).
 
     The short wide open line and the open chamber form a lightly damped Helmholtz
     resonator (a few kHz): BDF of order 3-5 and LSODA are not stable near the

@@ -1,6 +1,6 @@
-"""The dependency rules of ARCHITECTURE.md (revision 2), held by reading the source.
+"""The dependency rules of the README's Layout (revision 2), held by reading the source.
 
-Expected values come from ARCHITECTURE.md "Dependency direction": each layer may import
+Expected values come from the README's Layout "Dependency direction": each layer may import
 only the layers listed for it; ``hydraulics`` imports only ``constants``; the report
 never imports the workbook package; no ``bopreport`` import inside a function outside
 the ``cli`` package (any of its modules); no import cycle; only the ``cli`` package
@@ -134,7 +134,7 @@ def check_package(root: Path) -> tuple[list[str], dict[str, set[str]]]:
         in_function = _inside_function(tree)
         src = layer_of(module)
         if src.split(".")[0] not in ALLOWED:
-            problems.append(f"{module}: layer {src!r} is not in ARCHITECTURE.md")
+            problems.append(f"{module}: layer {src!r} is not in the README's Layout")
         graph.setdefault(module, set())
         for target, node in _imports(tree, module, path.name == "__init__.py", root):
             where = f"{path.relative_to(root.parent)}:{node.lineno}"
@@ -228,7 +228,7 @@ def _fake_package(tmp_path: Path, files: dict[str, str]) -> Path:
             },
             "inside a function",
         ),
-        ({"gadgets.py": "x = 1\n"}, "layer 'gadgets' is not in ARCHITECTURE.md"),
+        ({"gadgets.py": "x = 1\n"}, "layer 'gadgets' is not in the README's Layout"),
     ],
 )
 def test_checker_reports_a_forbidden_import(tmp_path: Path, files: dict, expected: str) -> None:
@@ -255,7 +255,7 @@ def test_checker_finds_a_cycle(tmp_path: Path) -> None:
 
 def printing_outside_cli(root: Path) -> list[str]:
     """Where a module outside the cli package prints: a print() call, an import of click
-    or rich, or a use of sys.stdout / sys.stderr (ARCHITECTURE.md: the CLI is the only
+    or rich, or a use of sys.stdout / sys.stderr (the README's Layout: the CLI is the only
     part that prints; the library returns what it found)."""
     problems = []
     for path in sorted(root.rglob("*.py")):

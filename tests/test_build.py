@@ -98,7 +98,7 @@ def test_results_json_follows_the_contract(builds):
     s1 = by_id["scenario_1"]
     assert s1["closed"] is True and s1["closing_time_s"] > 0
     assert s1["seal_time_s"] >= s1["closing_time_s"]
-    # Thesis pipe, corrected per MODEL.md 6 (786,800 lbf tensile yield): the 0.3 m piston
+    # Thesis pipe, corrected (docs/model.md section 8: 786,800 lbf tensile yield): the 0.3 m piston
     # at 1500 psi gives 731 kN, far below the ~2 MN shear force: a stall, never a time.
     s2 = by_id["scenario_2"]
     assert s2["closed"] is False and s2["closing_time_s"] is None and s2["stalled"] is True

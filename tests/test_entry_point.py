@@ -1,6 +1,6 @@
 """The console script's entry point: a Ctrl-C while the CLI is still being imported.
 
-CONTRACT.md: an interrupt exits 130 with one line and no traceback. The CLI's handler
+docs/contract.md: an interrupt exits 130 with one line and no traceback. The CLI's handler
 exists only once ``bopreport.cli`` is imported (a second or more), so the entry point
 (``bopreport.__main__:run``) guards that import. The child process below sends itself a
 real SIGINT in the middle of the import (when click is being imported), so the test does

@@ -175,7 +175,7 @@ def test_no_area_no_drag():
 
 
 def test_thesis_fifty_metres_is_not_fifty_bar():
-    # MODEL.md section 6: 50 m of 854 kg/m^3 oil is 854 * 9.80665 * 50 Pa = 4.19 bar.
+    # docs/model.md section 8: 50 m of 854 kg/m^3 oil is 854 * 9.80665 * 50 Pa = 4.19 bar.
     assert hydrostatic_pressure(854.0, 50.0) / 1e5 == pytest.approx(4.1874, rel=1e-4)
 
 

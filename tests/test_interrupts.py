@@ -307,7 +307,7 @@ def test_cli_output_folder_is_the_sanitised_stem_under_o(monkeypatch, tmp_path, 
 
 def test_ctrl_c_outside_a_workbook_still_exits_130(monkeypatch, tmp_path):
     """Ctrl-C between workbooks (outside the per-file handler) is not click's 'Aborted!'
-    with exit 1, which CONTRACT.md reserves for a failed compliance check."""
+    with exit 1, which docs/contract.md reserves for a failed compliance check."""
 
     def interrupted_setup():
         raise KeyboardInterrupt

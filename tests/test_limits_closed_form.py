@@ -1,4 +1,4 @@
-"""Limits with closed-form answers (MODEL.md section 5), each derived beside its test."""
+"""Limits with closed-form answers, each derived beside its test."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Atomic writes, safe output folders and all-or-nothing output sets (bopreport.outputs).
 
-Expected behaviour comes from CONTRACT.md section 3: files appear whole or not at all,
+Expected behaviour comes from docs/contract.md section 3: files appear whole or not at all,
 and a failed build leaves the previous report untouched.
 """
 

@@ -8,7 +8,7 @@ from bopreport.workbook import schema as S
 
 ROOT_DOCS = __import__("pathlib").Path(__file__).resolve().parents[1] / "docs" / "workbook.md"
 
-# CONTRACT.md section 1: keys that must exist (at least).
+# docs/contract.md section 1: keys that must exist (at least).
 CONTRACT_KEYS = {
     "Project": "project_name bop_id stack_type preventer ram_type bore_size "
     "rated_working_pressure water_depth revision prepared_by checked_by",

@@ -1,4 +1,4 @@
-"""Seal-off never follows a collapsing supply (issue 11.1, MODEL.md section 3).
+"""Seal-off never follows a collapsing supply (issue 11.1, docs/model.md section 3).
 
 The seal pressure is a fixed close-chamber pressure: ``Supply.seal_pressure``; else
 ``Supply.mopflps + p_well / closing ratio``; else ``seal_pressure_fraction`` x the static

@@ -90,7 +90,7 @@ def test_to_dict_has_the_contract_fields(s1):
 
 
 def test_termination_and_correlations(s1):
-    # Why each run ended (ARCHITECTURE.md style item 4) and what it used (item 1).
+    # Why each run ended (the README's Layout style item 4) and what it used (item 1).
     assert s1.termination == "closed"
     names = [c.name for c in s1.correlations]
     assert names[:2] == ["Hagen_Poiseuille", "Colebrook_1939"]

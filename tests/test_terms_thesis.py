@@ -2,7 +2,7 @@
 
 The expected closing and seal times come from a simplified model written here and
 integrated with scipy, sharing no code with bopreport.simulation or bopreport.hydraulics:
-the circuit of MODEL.md section 2 as plain rigid fluid columns between lumped
+the circuit of docs/model.md section 2 as plain rigid fluid columns between lumped
 compressible nodes (half of each line's volume at each end), with
 
 - Darcy-Weisbach losses, f from fluids' Colebrook above Re 4000, 64/Re below 2000 and a

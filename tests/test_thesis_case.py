@@ -4,7 +4,7 @@ The thesis reports about 7.2 s (scenario 1) and 20.5 s (scenario 2) at 1500 psi.
 "the same range" means here, and why scenario 2 differs, is derived in docs/model.md
 section 7: scenario 1 is loss-limited (35.3 L through the lines at ~8 L/s: 4.4 s plus
 start-up), so it must land within a factor 2 of 7.2 s; scenario 2, with the pipe data
-corrected per MODEL.md 6 (tensile yield 786,800 lbf), needs ~2 MN of shear force while
+corrected per docs/model.md section 8 (tensile yield 786,800 lbf), needs ~2 MN of shear force while
 1500 psi on the 0.3 m piston gives 731 kN: the ram must stall with "cannot shear". With
 the force the thesis evidently used (table 4-6's 91,280, the torsional yield, read as
 lbf: 406 kN) the pipe is shearable and the close completes.

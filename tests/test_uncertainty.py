@@ -255,7 +255,7 @@ def test_a_blank_partner_follows_the_varied_key(tmp_path):
 
 
 def test_build_writes_the_uncertainty_object_of_the_contract(tmp_path):
-    """CONTRACT.md section 4's keys, from a process-pool build and the same from a build
+    """docs/contract.md section 4's keys, from a process-pool build and the same from a build
     on a Dask scheduler (--scheduler): the same numbers."""
     distributed = pytest.importorskip("distributed")
     import json

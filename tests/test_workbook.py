@@ -44,7 +44,7 @@ def test_thesis_case_is_valid(thesis_xlsx):
     assert p.fluid.kinematic_viscosity == pytest.approx(17.7e-6)
     assert p.fluid.density == pytest.approx(854.0)
     assert p.cylinder.piston_diameter == 0.3 and p.cylinder.rod_diameter == 0.05
-    # Table 4-5 'ID 1' read as 1 in (MODEL.md 6): the hose is 31 m of 25.4 mm
+    # Table 4-5 'ID 1' read as 1 in (docs/model.md section 8): the hose is 31 m of 25.4 mm
     hose = [s for s in p.circuit.close.segments if s.name == "Hydraulic hose"][0]
     assert hose.inner_diameter == pytest.approx(0.0254)
     assert hose.roughness == pytest.approx(0.05e-3)

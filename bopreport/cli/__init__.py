@@ -1,6 +1,6 @@
 """Command line: thin commands over the library; the only package that prints.
 
-Errors map to the exit codes of CONTRACT.md sections 2 and 4: 0 done, 1 a compliance
+Errors map to the exit codes of docs/contract.md sections 2 and 4: 0 done, 1 a compliance
 check failed (with --fail-on-noncompliance), 2 invalid input, 3 the simulation could not
 run, 4 the output could not be written. No traceback reaches the user unless --debug is
 given, and neither a console that cannot encode a message nor a closed pipe
@@ -55,7 +55,7 @@ __all__ = [
 class _Main(click.Group):
     """The command group: Ctrl-C anywhere in a command exits 130 with one line.
 
-    Click's own handling would print 'Aborted!' and exit 1, which CONTRACT.md reserves
+    Click's own handling would print 'Aborted!' and exit 1, which docs/contract.md reserves
     for a failed compliance check (a script would read an interrupt as non-compliant).
     """
 

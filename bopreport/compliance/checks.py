@@ -1,7 +1,7 @@
 """The checks of a build: seal times against the limits, the shear methods against the
 available pressure, and the final verdict with its reason.
 
-What is compared with what (MODEL.md section 3): a limit whose ``quantity`` is
+What is compared with what (docs/model.md section 6): a limit whose ``quantity`` is
 ``"response_time"`` ("between activation and complete operation of a function, based on
 BOP or valve closure and seal off") is compared with the *seal time*; a
 ``"closing_time"`` limit with the closing time (ram at full stroke). A check passes when

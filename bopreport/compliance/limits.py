@@ -7,7 +7,7 @@ confirmed; see ``docs/standards.md``). Users add or replace rows through the opt
 
 Everything here is SI: bores in m, times in s. Nothing here prints or reads the workbook.
 
-What is compared with what (MODEL.md section 3): a limit whose ``quantity`` is
+What is compared with what (docs/model.md section 6): a limit whose ``quantity`` is
 ``"response_time"`` ("between activation and complete operation of a function, based on
 BOP or valve closure and seal off") is compared with the *seal time*; a
 ``"closing_time"`` limit with the closing time (ram at full stroke). A check passes when

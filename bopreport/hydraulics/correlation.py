@@ -1,7 +1,7 @@
 """A correlation as data: its name, what it gives, its reference and its validity range.
 
 Each hydraulics module declares the records of the laws it implements next to them
-(ARCHITECTURE.md style item 1); the simulation lists the ones a run used in
+(one source and range per correlation, as data); the simulation lists the ones a run used in
 ``Result.correlations``, the diagnostics ask them for their ranges, and the report
 renders the list instead of retyping the citations.
 """

@@ -191,7 +191,7 @@ SHEAR: dict[str, ShearMethod] = {
             "Distortion energy",
             "F = sigma A / sqrt(3), sigma = {strength}",
             "distortion energy (von Mises): F = sigma A / sqrt(3)",
-            "von Mises shear yield (distortion-energy criterion); MODEL.md section 2",
+            "von Mises shear yield (distortion-energy criterion); docs/model.md section 2",
             _distortion_energy,
             _distortion_energy_constants,
         ),

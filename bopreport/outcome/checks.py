@@ -48,7 +48,7 @@ class Check:
         return (self.limit - self.value) / self.limit
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``checks`` entry of results.json (CONTRACT.md section 3), plus provenance."""
+        """The ``checks`` entry of results.json (docs/contract.md section 3), plus provenance."""
         return {
             "standard": self.standard,
             "edition": self.edition,

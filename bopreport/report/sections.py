@@ -69,7 +69,7 @@ class Facts:
 
 def result_facts(result: Result) -> Facts:
     """What the report prints of one simulation, in the contract's names and units."""
-    d = result.to_dict()  # CONTRACT.md section 3
+    d = result.to_dict()  # docs/contract.md section 3
     return Facts(
         closed=bool(result.closed),
         sealed=result.seal_time is not None,

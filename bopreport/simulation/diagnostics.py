@@ -180,7 +180,7 @@ def _stall_message(m: Model, end: RunEnd, qs: dict[str, float]) -> str:
 
 # ------------------------------------------------------------------ checks
 def conservation_warning(m: Model, series: dict, i: int, delivered: float) -> str | None:
-    """Fluid into the pressurised chamber = swept volume + compression (MODEL.md 3).
+    """Fluid into the pressurised chamber = swept volume + compression (docs/model.md section 6).
 
     ``i`` is the sample of the end of travel; a warning when the balance misses by
     more than :data:`CONSERVATION_TOLERANCE` of A S.

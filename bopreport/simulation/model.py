@@ -1,4 +1,4 @@
-"""State vector and right-hand side of the ram-closing ODE (MODEL.md section 2). No I/O.
+"""State vector and right-hand side of the ram-closing ODE (docs/model.md section 2). No I/O.
 
 Circuit of an operation (closing shown; opening swaps the two function lines)::
 

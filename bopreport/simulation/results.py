@@ -190,7 +190,7 @@ class Result:
         return header, zip(self.t, *(self.series[n] for n in names), strict=True)
 
     def to_dict(self) -> dict[str, Any]:
-        """The scenario fields of results.json (CONTRACT.md section 3), plus warnings."""
+        """The scenario fields of results.json (docs/contract.md section 3), plus warnings."""
         return {
             "id": self.scenario,
             "drill_pipe": self.drill_pipe,

@@ -56,7 +56,7 @@ def with_regulator(params: Parameters, pressure: float) -> Parameters:
 def search_ceiling(params: Parameters) -> float:
     """Highest regulator pressure tried: the control system's working pressure [Pa].
 
-    CONTRACT.md: the accumulator charge pressure; without one, the set point itself.
+    docs/contract.md: the accumulator charge pressure; without one, the set point itself.
     """
     sup = params.supply
     return max(sup.accumulator_charge_pressure or 0.0, sup.regulator_pressure)

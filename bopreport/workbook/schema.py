@@ -3,8 +3,8 @@ valid range, usual range, default and description.
 
 The template (template.py), reading and validation (reader.py, cells.py, sheets.py,
 rules.py) and the reference page docs/workbook.md (``bopreport schema --markdown``) are
-all generated from the tables below, so they cannot drift apart. CONTRACT.md section 1 fixes the
-names; keys beyond it are what the model of MODEL.md needs.
+all generated from the tables below, so they cannot drift apart. docs/contract.md
+section 1 fixes the names; keys beyond it are what the model (docs/model.md) needs.
 
 Ranges are in SI. ``valid`` bounds are hard (outside: an error); ``usual`` bounds are
 what BOP control circuits normally show (outside: a warning that the value is unusual).
@@ -1020,7 +1020,7 @@ DRILL_PIPE = ParameterSheet(
             "Peak shear force method.",
             choices=get_args(P.ShearMethod),
             default="distortion_energy",
-            source="MODEL.md section 2; thesis eq. 50-54",
+            source="docs/model.md section 2; thesis eq. 50-54",
         ),
         Key(
             "shear_force",
