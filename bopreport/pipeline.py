@@ -71,7 +71,7 @@ from bopreport.workbook.calibrated import calibrated_workbook
 from bopreport.workbook.schema import MAX_BUILD_TIME
 from bopreport.workbook.stack_rules import function_workbook_path
 from bopreport.workbook.traces import trace_path
-from bopreport.workbook.validate import load_workbook
+from bopreport.workbook.validate import load_workbook, require_valid
 
 
 class Budget:
@@ -131,14 +131,7 @@ def check_workbook(path: str | Path) -> LoadedWorkbook:
 
 
 def _load(path: str | Path) -> tuple[LoadedWorkbook, Parameters]:
-    loaded = check_workbook(path)
-    if not loaded.ok:
-        n = len(loaded.errors)
-        raise InputError(
-            f"{loaded.path}: {n} problem{'s' if n != 1 else ''} found",
-            list(loaded.issues),
-            file=str(loaded.path),
-        )
+    loaded = require_valid(check_workbook(path))
     assert loaded.parameters is not None
     return loaded, loaded.parameters
 

@@ -104,9 +104,8 @@ def load_workbook(path: str | Path) -> LoadedWorkbook:
     return validate_raw(read_workbook(path))
 
 
-def load_parameters(path: str | Path) -> LoadedWorkbook:
-    """Read and validate; raise InputError listing every error when the workbook is invalid."""
-    loaded = load_workbook(path)
+def require_valid(loaded: LoadedWorkbook) -> LoadedWorkbook:
+    """``loaded`` if it has no error, else InputError listing every issue."""
     if not loaded.ok:
         n = len(loaded.errors)
         raise InputError(
@@ -115,3 +114,8 @@ def load_parameters(path: str | Path) -> LoadedWorkbook:
             file=str(loaded.path),
         )
     return loaded
+
+
+def load_parameters(path: str | Path) -> LoadedWorkbook:
+    """Read and validate; raise InputError listing every error when the workbook is invalid."""
+    return require_valid(load_workbook(path))
