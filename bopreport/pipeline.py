@@ -62,10 +62,10 @@ from bopreport.results_json import (
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, SCENARIO_2, SCENARIOS
 from bopreport.simulation.solver import simulate
-from bopreport.simulation.stack import run_sequences
 from bopreport.studies import Progress, calibration, quiet
 from bopreport.studies.acceptance import compare, measurements_result
 from bopreport.studies.regulator import regulator_study
+from bopreport.studies.sequences import run_sequences
 from bopreport.studies.uncertainty import quantile_verdict, uncertainty_study
 from bopreport.workbook.calibrated import calibrated_workbook
 from bopreport.workbook.schema import MAX_BUILD_TIME

@@ -38,7 +38,8 @@ ALLOWED: dict[str, set[str]] = {
     "simulation": BASE | {"hydraulics", "parameters"},
     "outcome": BASE | {"inputs", "parameters", "simulation", "compliance"},
     "compliance": BASE | {"simulation", "hydraulics", "parameters", "outcome", "units"},
-    "studies": BASE | {"simulation", "compliance", "parameters", "outcome", "hydraulics"},
+    # units: a study's messages name pressures in the workbook's units, as compliance's do
+    "studies": BASE | {"simulation", "compliance", "parameters", "outcome", "hydraulics", "units"},
     "results_json": BASE | {"outcome", "inputs", "parameters", "simulation", "compliance"},
     "report": BASE
     | {"outcome", "inputs", "simulation.results", "simulation.scenarios", "parameters"}

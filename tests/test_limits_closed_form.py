@@ -180,7 +180,9 @@ def test_subsea_hydrostatics_shift_the_static_pressures():
     # A surface unit 500 m above the BOP: the supply line falls 500 m (dz = -500 m),
     # so the static pressure at the close chamber is p_reg + rho g 500 m
     # = 10.342 MPa + 854 * 9.80665 * 500 Pa = 10.342 + 4.187 MPa; the seal pressure
-    # (0.9 of it) follows, and before the command the SPM valve node holds it.
+    # (0.9 of it) follows. Before the command the SPM valve node joins the supply line's
+    # half at that pressure with the vented close line's half (docs/model.md section 1):
+    # it holds their fluid, between the two pressures.
     p = thesis_case()
     sup = p.circuit.supply
     seg = replace(sup.segments[0], elevation_change=-500.0)
@@ -188,7 +190,22 @@ def test_subsea_hydrostatics_shift_the_static_pressures():
     r = simulate(replace(p, circuit=circ))
     p_static = 1500 * 6894.757293168361 + 854.0 * 9.80665 * 500.0
     assert r.seal_pressure == pytest.approx(0.9 * p_static, rel=1e-9)
-    assert r.series["p_spm_close"][0] == pytest.approx(p_static, rel=1e-9)
+    from bopreport.hydraulics.aeration import compliance_integral
+
+    def half(line) -> float:
+        return 0.5 * sum(math.pi / 4 * s.inner_diameter**2 * s.length for s in line.segments)
+
+    fl = p.fluid
+    p_vented = 0.0  # the thesis vent line has no rise: the vent's gauge 0 at the valve
+    V_a, V_b = half(circ.supply), half(circ.close)
+
+    def G(q: float) -> float:
+        return float(compliance_integral(q, fl.bulk_modulus, fl.entrained_air_fraction))
+
+    p_U = r.series["p_spm_close"][0]
+    assert p_vented < p_U < p_static
+    held = V_a * G(p_static) + V_b * G(p_vented)
+    assert (V_a + V_b) * G(p_U) == pytest.approx(held, rel=1e-9)
 
 
 # --------------------------------------------------------------------------- N operators

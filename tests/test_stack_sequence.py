@@ -28,8 +28,8 @@ from bopreport.parameters import (
 )
 from bopreport.simulation.model import Model
 from bopreport.simulation.solver import simulate
-from bopreport.simulation.stack import run_sequence
 from bopreport.simulation.state import BankState, State
+from bopreport.studies.sequences import run_sequence
 from bopreport.units import quantity_text
 from bopreport.workbook.validate import load_parameters
 from tests.conftest import make_edited

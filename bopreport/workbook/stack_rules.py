@@ -4,7 +4,7 @@ supply): the rules that tie their rows together, each problem at its cell.
 A Functions row is a stack function when it names a supply; with any row on the Banks,
 Regulators or Sequences sheet every Functions row must. Names are matched exactly
 (as entered, without surrounding blanks). Of the stack simulation only the sequences
-whose steps run one after another are built (bopreport.simulation.stack): a workbook
+whose steps run one after another are built (bopreport.studies.sequences): a workbook
 with these sheets gets :data:`NOT_SIMULATED` as a warning that says what is and is not,
 so its report never reads as an answer for more of the stack than was simulated
 (docs/contract.md section 5).

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 from bopreport.compliance.limits import governing_limits, horizon
 from bopreport.errors import SimulationError
-from bopreport.hydraulics.gas import bank_from_supply
+from bopreport.hydraulics.gas import Bank as GasBank
+from bopreport.hydraulics.gas import BankCurve, bank_from_supply
 from bopreport.outcome.stack import BankResult, SequenceResult, SequenceStepResult
 from bopreport.parameters import (
     Bank,
@@ -146,8 +147,6 @@ def bank_pressure(supply: Supply, drawn: float, model: Model | None = None) -> f
         return supply.regulator_pressure
     if model is not None and model.bank is not None:
         return bank_state(model.bank, drawn).gas_pressure
-    from bopreport.hydraulics.gas import BankCurve
-
     return BankCurve(bank_from_supply(supply)).pressure(drawn)[0]
 
 
@@ -156,8 +155,6 @@ def usable_volume(bank: Bank) -> float | None:
     precharge when none is given) by its gas law [m^3]; None for a regulated source."""
     if bank.kind != "accumulator":
         return None
-    from bopreport.hydraulics.gas import Bank as GasBank
-
     assert bank.precharge is not None and bank.bottle_volume is not None
     gas = GasBank(
         precharge_pressure=bank.precharge,
