@@ -407,7 +407,9 @@ def test_simulate_prints_each_timeline(eds, run_cli):
     folder, _, _ = eds
     out = run_cli("simulate", folder / "stack.xlsx")
     assert out.returncode in (0, 1), out.stderr
-    assert "sequence eds: PASS" in out.stdout
+    # no limit names a sequence, so a sequence that ran to its end is not called a PASS
+    assert "sequence eds: every step reached its end" in out.stdout
+    assert "no limit names this sequence" in out.stdout and "eds: PASS" not in out.stdout
     assert "2 csr close at" in out.stdout and "3 bsr open at" in out.stdout
 
 
@@ -421,7 +423,11 @@ def test_the_build_writes_the_sections_and_the_report_table(eds):
     assert [s["id"] for s in doc["sequences"]] == ["eds"] and len(doc["banks"]) == 1
     assert doc["sequences"][0]["total_time_s"] == seq.total_time_s
     (table,) = build_context(build).sequences
-    assert table.summary.startswith("PASS") and len(table.rows) == 3
+    assert table.summary.startswith("every step reached its end") and len(table.rows) == 3
+    assert [r[-1] for r in table.rows] == ["sealed", "sealed", "opened"]
+    page_one = {c.label: c for c in build_context(build).conditions}
+    assert page_one["Sequence eds"].value == table.summary  # one sentence, both places
+    assert "the sequences below draw on the Banks sheet" in page_one["Supply"].value
     assert [r[1] for r in table.rows] == ["bsr", "csr", "bsr"] and table.notes == ()
 
 

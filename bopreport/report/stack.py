@@ -27,8 +27,33 @@ def step_row(s: SequenceStepResult) -> list[str]:
         _t(s.end_s),
         fmt_volume(s.fluid_drawn_m3),
         f"{fmt_p(s.bank_pressure_before_pa)} -> {fmt_p(s.bank_pressure_after_pa)}",
-        s.outcome,
+        step_word(s),
     ]
+
+
+def step_word(s: SequenceStepResult) -> str:
+    """A step's result: what it reached (sealed, opened), else its outcome."""
+    if s.outcome == "PASS":
+        return "sealed" if s.action == "close" else "opened"
+    return s.outcome
+
+
+def sequence_summary(seq: SequenceResult) -> str:
+    """One sentence per sequence, the same on the terminal, page 1 and section 2.6. A
+    sequence that ran to its end is not called a PASS: no limit names a sequence (none
+    with a public source), so it says what the steps reached."""
+    if seq.outcome == "NOT RUN":
+        return f"NOT RUN: {seq.message}"
+    banks = "; ".join(
+        f"bank {b.id} {fmt_p(b.initial_pressure_pa)} -> {fmt_p(b.final_pressure_pa)}"
+        for b in seq.banks
+    )
+    if seq.outcome == "PASS":
+        return (
+            f"every step reached its end (closes sealed, opens fully open) in "
+            f"{_t(seq.total_time_s)}; {banks}; no limit names this sequence"
+        )
+    return f"FAIL at step {seq.first_failed_step}: {seq.message}; {banks}"
 
 
 STEP_HEADER = (
@@ -36,7 +61,7 @@ STEP_HEADER = (
     "function",
     "action",
     "start",
-    "closed",
+    "closed / opened",
     "sealed",
     "end",
     "fluid drawn",
@@ -53,14 +78,14 @@ def timeline_lines(sequences: Sequence[SequenceResult]) -> list[str]:
         if seq.outcome == "NOT RUN":
             lines.append(f"sequence {seq.id}: NOT RUN: {seq.message}")
             continue
-        lines.append(f"sequence {seq.id}: {seq.outcome}, {_t(seq.total_time_s)} in all")
+        lines.append(f"sequence {seq.id}: {sequence_summary(seq)}")
         for s in seq.steps:
             if s.action == "close":
                 timing = f"closed {_t(s.closing_time_s)}, sealed {_t(s.seal_time_s)}"
             else:
                 timing = f"opened {_t(s.closing_time_s)}"
             lines.append(
-                f"  {s.outcome}  {s.step} {s.function} {s.action} at {_t(s.start_s)}: "
+                f"  {step_word(s)}  {s.step} {s.function} {s.action} at {_t(s.start_s)}: "
                 f"{timing}, ends {_t(s.end_s)}; drew {fmt_volume(s.fluid_drawn_m3)}, bank "
                 f"{fmt_p(s.bank_pressure_before_pa)} -> {fmt_p(s.bank_pressure_after_pa)}"
             )
@@ -74,7 +99,7 @@ class SequenceTable:
     """A sequence's timeline as the report prints it (section 2.6)."""
 
     id: str
-    summary: str  # "PASS, 16.28 s in all" / "NOT RUN"
+    summary: str  # sequence_summary
     status_class: str  # "pass" / "fail" / ""
     header: tuple[str, ...]
     rows: tuple[tuple[str, ...], ...]
@@ -92,7 +117,7 @@ def sequence_tables(sequences: Sequence[SequenceResult]) -> tuple[SequenceTable,
         out.append(
             SequenceTable(
                 seq.id,
-                f"{seq.outcome}, {_t(seq.total_time_s)} in all",
+                sequence_summary(seq),
                 "pass" if seq.outcome == "PASS" else "fail",
                 STEP_HEADER,
                 tuple(tuple(step_row(s)) for s in seq.steps),

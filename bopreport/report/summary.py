@@ -26,6 +26,7 @@ from bopreport.report.format import (
     scenario_title,
     text_or_dash,
 )
+from bopreport.report.stack import sequence_summary
 
 if TYPE_CHECKING:
     from bopreport.outcome import BuildResult, Check, OperatorPressureCheck, ScenarioAnswer
@@ -162,7 +163,16 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
         ),
         Condition("Operator", _operator(p, build.operator_pressure)),
         Condition("Regulator set point", regulator),
-        Condition("Supply", _supply(p)),
+        Condition(
+            "Supply",
+            _supply(p)
+            + (
+                "; this is the workbook's own function's supply: the sequences below draw "
+                "on the Banks sheet's banks (section 2.6)"
+                if build.sequences
+                else ""
+            ),
+        ),
         Condition(
             "Fluid",
             f"{_density(p.fluid.density, ans.entered_unit(build.loaded, 'Fluid.density'))}, "
@@ -191,6 +201,15 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
     calibration = _calibration(p)
     if calibration:
         rows.append(Condition("Calibration", calibration))
+    # the stack's sequences (section 2.6): what each reached, on page 1 too
+    rows += [
+        Condition(
+            f"Sequence {seq.id}",
+            sequence_summary(seq),
+            "" if seq.outcome == "PASS" else "fail",
+        )
+        for seq in build.sequences
+    ]
     return tuple(rows)
 
 
