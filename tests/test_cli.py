@@ -71,3 +71,16 @@ def test_strict_turns_warnings_into_failure(run_script, edited):
 def test_schema_markdown(run_script):
     out = run_script("schema", "--markdown")
     assert out.returncode == 0 and "| `regulator_pressure` |" in out.stdout
+
+
+def test_a_long_warning_is_shortened_at_a_clause_not_inside_a_number():
+    """A warning over the terminal's width ends at its last whole clause and says where
+    the rest is; before, '... at a reference set point of 1...' cut a pressure in two."""
+    from bopreport.cli.console import MORE, WARNING_WIDTH, shorten_warning
+
+    head = "seal-off assumed at 1349 psi; " * 6
+    long = head + "at a reference set point of 1500 psi above the vent; enter Supply.mopflps"
+    short = shorten_warning(long)
+    assert len(short) <= WARNING_WIDTH and short.endswith(MORE)
+    assert short[: -len(MORE)].endswith("1349 psi")  # a whole clause, its number whole
+    assert shorten_warning("fits") == "fits"

@@ -193,6 +193,20 @@ def print_warnings(warnings: Sequence[str], stream: Any = None) -> None:
     for sheet, items in groups.items():
         click.echo(f"    {sheet}", file=stream)
         for cell, message in items:
-            if len(message) > WARNING_WIDTH:
-                message = message[: WARNING_WIDTH - 3] + "..."
+            message = shorten_warning(message)
             click.echo(f"      {cell + ' ' if cell else ''}{message}", file=stream)
+
+
+MORE = " [more in results.json]"
+
+
+def shorten_warning(message: str, width: int = WARNING_WIDTH) -> str:
+    """``message`` whole if it fits, else up to the last clause that fits (a '; ' or '. '
+    or ': ' boundary, so that no number or unit is cut in two) and a pointer to the rest."""
+    if len(message) <= width:
+        return message
+    room = width - len(MORE)
+    cut = max(message.rfind(sep, 0, room) for sep in ("; ", ". ", ": ", ", "))
+    if cut < room // 3:  # no boundary late enough: cut at a word
+        cut = message.rfind(" ", 0, room)
+    return message[: cut if cut > 0 else room].rstrip(" ;:,.") + MORE
