@@ -25,7 +25,7 @@ from bopreport.compliance.checks import (
     time_checks,
 )
 from bopreport.compliance.limits import governing_limits, horizon, set_reason
-from bopreport.compliance.line_model import lumped_line_warning
+from bopreport.compliance.line_model import line_checks, lumped_line_warnings
 from bopreport.compliance.operator import operator_pressure_check
 from bopreport.compliance.regulatory import regulatory_quantities
 from bopreport.compliance.sizing import sizing_warning, stack_sizing
@@ -210,7 +210,10 @@ def build(
     measured = run_measurements(params, t_end, progress)  # issue 16
     progress("assessing the results")
     warnings = all_warnings(loaded, results)
-    warnings += tuple(w for w in (sizing_warning(sizing), lumped_line_warning(params, checks)) if w)
+    progress("line model: checking the lumped lines")
+    lines = line_checks(params, results)
+    warnings += tuple(w for w in (sizing_warning(sizing),) if w)
+    warnings += lumped_line_warnings(params, checks, lines)
     if operator is not None and not operator.passed:
         warnings += (f"operator: {operator.message}",)
     return BuildResult(

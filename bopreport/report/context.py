@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from bopreport.compliance.accumulator import PRECHARGE_MARGIN_SOURCE
+from bopreport.compliance.line_model import PREFIX as LINES_PREFIX
 from bopreport.report import answers as ans
 from bopreport.report import (
     echo,
@@ -83,6 +84,7 @@ class ReportContext:
     verdict_class: str  # "pass" | "fail"
     verdict_reason: str
     research_options: tuple[str, ...]  # options that make the result less conservative
+    line_warnings: tuple[str, ...]  # lumped times the segmented check found optimistic
     checks: tuple[CheckRow, ...]
     checks_empty: str
     limit_set: str  # issue 13: the set checked and why
@@ -249,6 +251,9 @@ def _build_context(build: BuildResult) -> ReportContext:
         verdict_class="pass" if verdict == "PASS" else "fail",
         verdict_reason=build.verdict_reason,
         research_options=methods.research_options(p),
+        line_warnings=tuple(
+            w.partition(": ")[2] for w in build.warnings if w.startswith(f"{LINES_PREFIX}: ")
+        ),
         checks=checks,
         checks_empty="" if checks else sections.CHECKS_EMPTY,
         limit_set=build.limit_set_reason or build.limit_set,
