@@ -241,6 +241,7 @@ def build(
         measurements=measured,
         answers=answers,
         operator_pressure=operator,
+        line_checks=tuple(lines),
     )
 
 

@@ -16,6 +16,7 @@ from bopreport.compliance.line_model import (
     line_checks,
     line_number,
     lumped_line_warnings,
+    page_one_line,
     round_trip,
 )
 from bopreport.outcome import Check
@@ -114,8 +115,15 @@ def test_a_check_the_segmented_time_fails_is_named() -> None:
     # seal 29.0 -> 31.0 s: 6.9 % later, and past the 30 s limit the lumped seal passes
     (close, seal) = lumped_line_warnings(params, [_check(29.0)], [lc])
     assert "close 28.00 s is OPTIMISTIC" in close and "FAILS" not in close
-    assert "seal 29.00 s is OPTIMISTIC: 31.00 s" in seal
-    assert "FAILS API Std 53 7.6.4 (30 s) with segmented lines" in seal
+    assert "seal 29.00 s is OPTIMISTIC: segmented lines (N = 16) give 31.00 s" in seal
+    assert "6.90 % later and FAILS API Std 53 7.6.4 (30 s)" in seal
+    # page 1's short form names the same two times and the failed check
+    line = page_one_line(params, [_check(29.0)], [lc])
+    assert line is not None
+    assert "scenario_1 close 28.00 s (segmented 29.50 s, +5.4 %)" in line
+    assert (
+        "scenario_1 seal 29.00 s (segmented 31.00 s, +6.9 %, FAILS API Std 53 7.6.4 (30 s))" in line
+    )
 
 
 def test_within_tolerance_below_threshold_and_segmented_builds_are_quiet() -> None:
@@ -132,6 +140,7 @@ def test_within_tolerance_below_threshold_and_segmented_builds_are_quiet() -> No
     )
     below = LineCheck("scenario_1", 0.01, None, {"closing_time": 10.0}, {})
     assert lumped_line_warnings(params, [], [inside, earlier, below]) == ()
+    assert page_one_line(params, [], [inside, earlier, below]) is None
     beyond = replace(inside, segmented={"closing_time": 10.0 * (1.0 + 1.01 * TOLERANCE)})
     assert len(lumped_line_warnings(params, [], [beyond])) == 1
     segmented = replace(params, solver=replace(params.solver, line_segments=32))

@@ -127,7 +127,25 @@ def line_checks(params: Parameters, results: dict[str, Result]) -> list[LineChec
 
 
 _WORDS = {"closing_time": "close", "seal_time": "seal"}
-PREFIX = "lines"  # the warnings' group on the terminal; page 1 shows these (report.context)
+
+
+def _pc(fraction: float, digits: int = 1) -> str:
+    return f"{100.0 * fraction:.{digits}f} %"
+
+
+PREFIX = "lines"  # the warnings' group on the terminal; page 1 has page_one_line
+
+
+def _failed(checks: Iterable[Check], scenario: str, quantity: str, seg: float) -> list[Check]:
+    """The checks of ``scenario`` on ``quantity`` that pass but that ``seg`` would fail."""
+    return [
+        c
+        for c in checks
+        if c.scenario == scenario
+        and ("closing_time" if c.quantity == "closing_time" else "seal_time") == quantity
+        and c.passed
+        and seg > c.limit
+    ]
 
 
 def lumped_line_warnings(
@@ -152,27 +170,52 @@ def lumped_line_warnings(
             what = "time" if lc.scenario == OPENING else _WORDS[q]
             seg = lc.segmented[q]
             assert seg is not None
-            failed = [
-                c
-                for c in checks
-                if c.scenario == lc.scenario
-                and ("closing_time" if c.quantity == "closing_time" else "seal_time") == q
-                and c.passed
-                and seg > c.limit
-            ]
+            failed = _failed(checks, lc.scenario, q, seg)
             fails = (
-                "; FAILS "
+                " and FAILS "
                 + ", ".join(f"{c.standard} {c.clause} ({c.limit:g} s)" for c in failed)
-                + " with segmented lines"
                 if failed
                 else ""
             )
             out.append(
-                f"{PREFIX}: {lc.scenario} {what} {lc.lumped[q]:.2f} s is OPTIMISTIC: "
-                f"{seg:.2f} s with segmented lines (N = {lc.segments}), at least "
-                f"{frac:.2%} later, "
-                f"beyond the lumped lines' {TOLERANCE:.0%} tolerance ({why}){fails}; "
-                f"the lumped time is reported: Solver.line_segments = {2 * CHECK_SEGMENTS} "
-                f"gives the converged one"
+                f"{PREFIX}: {lc.scenario} {what} {lc.lumped[q]:.2f} s is OPTIMISTIC: segmented "
+                f"lines (N = {lc.segments}) give {seg:.2f} s, at least {_pc(frac, 2)} later{fails} "
+                f"(tolerance {_pc(TOLERANCE, 0)}; {why}); the lumped time is reported, "
+                f"Solver.line_segments = {2 * CHECK_SEGMENTS} gives the converged one"
             )
     return tuple(out)
+
+
+def page_one_line(
+    params: Parameters, checks: Iterable[Check], lines: Iterable[LineCheck]
+) -> str | None:
+    """Page 1's short form of :func:`lumped_line_warnings` (the verdict box has room for
+    one line): each optimistic time with the segmented one; None when there is none."""
+    if params.solver.line_segments > 1:
+        return None
+    checks = list(checks)
+    items, unchecked = [], []
+    for lc in lines:
+        if lc.message is not None:
+            unchecked.append(lc.scenario)
+        for q, frac in lc.early().items():
+            what = "time" if lc.scenario == OPENING else _WORDS[q]
+            seg = lc.segmented[q]
+            assert seg is not None
+            fails = "".join(
+                f", FAILS {c.standard} {c.clause} ({c.limit:g} s)"
+                for c in _failed(checks, lc.scenario, q, seg)
+            )
+            items.append(
+                f"{lc.scenario} {what} {lc.lumped[q]:.2f} s (segmented {seg:.2f} s, "
+                f"+{_pc(frac)}{fails})"
+            )
+    if unchecked:
+        items.append(f"{', '.join(unchecked)} unchecked (the segmented run failed)")
+    if not items:
+        return None
+    return (
+        f"lumped times optimistic beyond {_pc(TOLERANCE, 0)}: "
+        + "; ".join(items)
+        + f"; Solver.line_segments = {2 * CHECK_SEGMENTS} for the converged times."
+    )

@@ -56,3 +56,5 @@ class BuildResult:
     # issue 12.1: per closing scenario, the one answer on the regulator pressure
     answers: tuple[ScenarioAnswer, ...] = ()
     operator_pressure: OperatorPressureCheck | None = None  # issue 12.7
+    # the lumped lines' check against a coarse segmented run (compliance.line_model.LineCheck)
+    line_checks: tuple[Any, ...] = ()

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from bopreport.compliance.accumulator import PRECHARGE_MARGIN_SOURCE
-from bopreport.compliance.line_model import PREFIX as LINES_PREFIX
+from bopreport.compliance.line_model import page_one_line
 from bopreport.report import answers as ans
 from bopreport.report import (
     echo,
@@ -252,7 +252,7 @@ def _build_context(build: BuildResult) -> ReportContext:
         verdict_reason=build.verdict_reason,
         research_options=methods.research_options(p),
         line_warnings=tuple(
-            w.partition(": ")[2] for w in build.warnings if w.startswith(f"{LINES_PREFIX}: ")
+            w for w in (page_one_line(p, build.checks, build.line_checks),) if w is not None
         ),
         checks=checks,
         checks_empty="" if checks else sections.CHECKS_EMPTY,
