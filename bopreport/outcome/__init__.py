@@ -47,6 +47,7 @@ from bopreport.outcome.studies import (
     Sensitivity,
     Spread,
     UncertaintyResult,
+    WorstCase,
 )
 
 __all__ = [
@@ -77,4 +78,5 @@ __all__ = [
     "TraceOverlay",
     "UncertaintyResult",
     "Verdict",
+    "WorstCase",
 ]

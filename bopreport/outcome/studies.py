@@ -89,6 +89,47 @@ class Sensitivity:
         }
 
 
+BOUNDED = ("uniform", "triangular")  # distributions whose low .. high is the whole range
+# The worst corner: every low/high combination (one run each) up to this many inputs
+# (8 runs a scenario); beyond, the one corner the one-at-a-time sensitivity points to
+ALL_CORNERS_MAX_INPUTS = 3
+
+
+@dataclass(frozen=True)
+class WorstCase:
+    """The seal time with every input at an end of its range: the worst of the corners run.
+
+    ``corner``: (parameter, "low" | "high", value [SI]) of the worst corner. ``how``:
+    "all corners" (every low/high combination, one run each) or "one-at-a-time" (each
+    input at the end the one-at-a-time sensitivity shows later, one run). ``bounded``:
+    every input is uniform or triangular, so the corner is the end of what the inputs
+    can be (a bound where the seal time is monotone in each input); otherwise the normal
+    and lognormal inputs, named in ``unbounded``, stand at their entered low/high (their
+    2-sigma points), which they exceed with 2.3 % probability each.
+    """
+
+    corner: tuple[tuple[str, str, float], ...]
+    how: str
+    runs: int
+    closing_time: float | None  # [s] None: not closed
+    seal_time: float | None  # [s] None: not sealed
+    bounded: bool
+    unbounded: tuple[str, ...] = ()
+    not_sealed: int = 0  # corners that did not seal
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "corner": [{"parameter": p, "end": e, "value_si": v} for p, e, v in self.corner],
+            "how": self.how,
+            "runs": self.runs,
+            "closing_time_s": self.closing_time,
+            "seal_time_s": self.seal_time,
+            "bounded": self.bounded,
+            "unbounded": list(self.unbounded),
+            "not_sealed": self.not_sealed,
+        }
+
+
 @dataclass(frozen=True)
 class ScenarioSpread:
     """The study's result for one closing scenario."""
@@ -106,6 +147,14 @@ class ScenarioSpread:
     quantile_checks: tuple[Check, ...]  # the seal time at the confidence quantile vs limits
     quantile_seal_time: float | None  # [s]; None: that quantile did not seal
     failures: tuple[str, ...] = ()  # the first few failure messages
+    worst: WorstCase | None = None  # the inputs at their worst corner
+
+    @property
+    def latest_seal_time(self) -> float | None:
+        """The largest seal time of the sample; None when a sample did not seal."""
+        if not self.seal_times or any(t is None for t in self.seal_times):
+            return None
+        return max(t for t in self.seal_times if t is not None)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -120,6 +169,8 @@ class ScenarioSpread:
             "sensitivity": [s.to_dict() for s in self.sensitivity],
             "quantile_checks": [c.to_dict() for c in self.quantile_checks],
             "failures": list(self.failures),
+            "latest_seal_time_s": self.latest_seal_time,
+            "worst_case": None if self.worst is None else self.worst.to_dict(),
         }
 
 

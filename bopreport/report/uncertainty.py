@@ -9,7 +9,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from bopreport.outcome import Check, Exceedance, ScenarioSpread, Spread, UncertaintyResult
+from bopreport.outcome import (
+    Check,
+    Exceedance,
+    ScenarioSpread,
+    Spread,
+    UncertaintyResult,
+    WorstCase,
+)
 from bopreport.report.format import (
     DASH,
     fmt_limit,
@@ -80,6 +87,14 @@ class UncertaintySection:
     run: str  # simulations, wall time, executor
 
 
+# Page 1 prints the Clopper-Pearson upper bound of a probability whose sample shows no
+# exceedance only when it is at most this. From 0 of n samples that bound is
+# 1 - ((1 - c) / 2)^(1/n) whatever the design (10.9 % at n = 32, c = 95 %): above 1 % it
+# is the sample size speaking, and a reader takes it for a 1-in-10 chance of failure.
+# 1 % takes 367 samples at 95 %. Section 3's table shows the bound always, with its words.
+INFORMATIVE_BOUND = 0.01
+
+
 def _pct(p: float) -> str:
     if p == 0.0:
         return "0 %"
@@ -87,10 +102,16 @@ def _pct(p: float) -> str:
 
 
 def probability_text(e: Exceedance) -> str:
-    """``0 % (< 5.6 %)``: the estimate with the upper end of its interval."""
-    if e.exceeded == 0:
-        return f"< {_pct(e.ci_high)}"
+    """The estimate: ``0 %``, ``9.4 %`` (its interval is shown beside it)."""
     return _pct(e.probability)
+
+
+def bound_words(e: Exceedance, confidence: float) -> str:
+    """``upper 95 % confidence bound on the probability, from 0 of 32 samples: 11 %``."""
+    return (
+        f"upper {_level(confidence)} confidence bound on the probability, from {e.exceeded} of "
+        f"{e.samples} samples: {_pct(e.ci_high)}"
+    )
 
 
 def _time(value: float | None) -> str:
@@ -101,14 +122,68 @@ def quantile_label(u: UncertaintyResult) -> str:
     return f"p{round(100 * u.confidence):d} (study)"
 
 
+def _margin(value: float, limit: float | None) -> str:
+    """``82.0 % margin``, ``over the 30 s limit``, or "" with no limit."""
+    if limit is None:
+        return ""
+    if value > limit:
+        return f"over the {fmt_limit(limit)} limit"
+    return f"{fmt_sig(100.0 * (limit - value) / limit, 3)} % margin"
+
+
+def _against(value: float, limit: float | None, *more: str) -> str:
+    """``5.41 s (82.0 % margin)``, with ``more`` notes in the parentheses."""
+    notes = "; ".join(n for n in (_margin(value, limit), *more) if n)
+    return fmt_time(value) + (f" ({notes})" if notes else "")
+
+
+def _level(confidence: float) -> str:
+    return f"{100.0 * confidence:g} %"
+
+
+def worst_text(w: WorstCase, limit: float | None) -> str:
+    """``worst corner 5.48 s (81.7 % margin; all 8 run, every input high)``, or how many
+    corners did not seal, and why it is not a bound where an input is unbounded."""
+    how = f"all {w.runs} run" if w.how == "all corners" else "by the one-at-a-time sensitivity"
+    if w.seal_time is None:
+        return f"worst corner: {w.not_sealed} of {w.runs} did not seal ({how})"
+    ends = {end for _, end, _ in w.corner}
+    where = (
+        f"every input {ends.pop()}"
+        if len(ends) == 1
+        else ", ".join(f"{p} {end}" for p, end, _ in w.corner)
+    )
+    short = ", ".join(u.rpartition(".")[2] for u in w.unbounded)
+    bound = "" if w.bounded else f"{short} at 2 sigma: not a bound"
+    return f"worst corner {_against(w.seal_time, limit, f'{how}, {where}', bound)}"
+
+
 def summary_line(s: ScenarioSpread, confidence: float) -> str:
-    """Page 1: ``scenario 1: seal time p95 5.6 s, P(> 30 s) < 0.1 %``."""
+    """Page 1: what the sample shows against the strictest limit, the worst corner, and
+    the Clopper-Pearson bound only where it says something (``INFORMATIVE_BOUND``)."""
     level = f"p{round(100 * confidence):d}"
     q = "not sealed" if s.quantile_seal_time is None else fmt_time(s.quantile_seal_time)
-    text = f"{scenario_title(s.scenario)}: seal time {level} {q}"
-    if s.exceedance:
-        strictest = min(s.exceedance, key=lambda e: e.limit)
-        text += f", P(> {fmt_limit(strictest.limit)}) {probability_text(strictest)}"
+    strictest = min(s.exceedance, key=lambda e: e.limit) if s.exceedance else None
+    limit = strictest.limit if strictest else None
+    parts = []
+    if strictest is not None:
+        over = f"{strictest.exceeded} of {strictest.samples} samples above {fmt_limit(limit)}"
+        if strictest.exceeded:
+            over += (
+                f" ({_pct(strictest.probability)}; {_level(confidence)} interval "
+                f"{_pct(strictest.ci_low)} .. {_pct(strictest.ci_high)})"
+            )
+        parts.append(over)
+    if s.quantile_seal_time is not None:  # else the count says how many did not seal
+        seal = f"{level} {q}"
+        if s.latest_seal_time is not None:
+            seal += f", latest {_against(s.latest_seal_time, limit)}"
+        parts.append(seal)
+    if s.worst is not None:
+        parts.append(worst_text(s.worst, limit))
+    if strictest is not None and not strictest.exceeded and strictest.ci_high <= INFORMATIVE_BOUND:
+        parts.append(bound_words(strictest, confidence))
+    text = f"{scenario_title(s.scenario)}: {'; '.join(parts)}"
     extra = []
     if s.not_closed:
         extra.append(f"{s.not_closed} of {s.samples} samples did not close")
@@ -120,9 +195,8 @@ def summary_line(s: ScenarioSpread, confidence: float) -> str:
 def summary_lines(u: UncertaintyResult) -> tuple[str, ...]:
     """One line per closing scenario, and the sample count and confidence."""
     head = (
-        f"uncertainty: {u.samples} samples of {len(u.inputs)} inputs "
-        f"(seed {u.seed}); P: exceedance probability, '<' the upper end of its "
-        f"{u.confidence:.0%} interval"
+        f"uncertainty: {u.samples} samples of {len(u.inputs)} inputs (seed {u.seed}); "
+        "the counts are of samples, the margins against the strictest limit"
     )
     return (head, *(summary_line(s, u.confidence) for s in u.scenarios))
 
@@ -236,6 +310,9 @@ def section(u: UncertaintyResult, first_figure: int) -> UncertaintySection:
             f"{u.simulations} simulations in {fmt_sig(u.wall_time, 3)} s ({u.executor}). "
             "Statistics of a time are over the samples that reached it; the exceedance "
             "probability is over all samples, one that did not reach the time counting as "
-            f"exceeding, with its Clopper-Pearson {level} interval."
+            f"exceeding, with its Clopper-Pearson {level} interval; from 0 exceeding, its upper "
+            f"end ({_pct(1.0 - ((1.0 - u.confidence) / 2.0) ** (1.0 / u.samples))} at "
+            f"{u.samples}) is the sample size's, not a failure probability (page 1: only up to "
+            f"{_pct(INFORMATIVE_BOUND)})."
         ),
     )

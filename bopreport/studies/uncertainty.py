@@ -14,6 +14,8 @@ every limit (no false PASS from a dropped sample).
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 import math
 import os
 import signal
@@ -36,7 +38,9 @@ from bopreport.outcome import (
     Spread,
     UncertaintyResult,
     Verdict,
+    WorstCase,
 )
+from bopreport.outcome.studies import ALL_CORNERS_MAX_INPUTS, BOUNDED
 from bopreport.parameters import Limit, Parameters, UncertainInput, UncertaintyStudy
 from bopreport.simulation import kernel as compiled
 from bopreport.simulation.results import Result
@@ -269,6 +273,46 @@ def _scenario_spread(
     )
 
 
+def _later(a: float | None, b: float | None) -> bool:
+    """Seal time a later than b (None: not sealed, later than any)."""
+    if a is None:
+        return b is not None
+    return b is not None and a > b
+
+
+def corner_rows(
+    inputs: Sequence[UncertainInput], oat: list[list[Outcome]], k: int
+) -> tuple[np.ndarray, str]:
+    """The corners to run for scenario ``k``: each row an input vector at its low/high
+    ends; every combination for few inputs, else the one-at-a-time worse end of each."""
+    ends = [(inp.low, inp.high) for inp in inputs]
+    if len(inputs) <= ALL_CORNERS_MAX_INPUTS:
+        return np.array(list(itertools.product(*ends)), dtype=float), "all corners"
+    row = [
+        hi if not _later(oat[2 * j][k][1], oat[2 * j + 1][k][1]) else lo
+        for j, (lo, hi) in enumerate(ends)
+    ]
+    return np.array([row], dtype=float), "one-at-a-time"
+
+
+def worst_case(
+    inputs: Sequence[UncertainInput], rows: np.ndarray, how: str, outcomes: list[list[Outcome]]
+) -> WorstCase:
+    """The corner with the latest seal time (not sealed: the latest)."""
+    best = 0
+    for i in range(1, len(rows)):
+        if _later(outcomes[i][0][1], outcomes[best][0][1]):
+            best = i
+    corner = tuple(
+        (inp.parameter, "low" if v == inp.low and v != inp.high else "high", float(v))
+        for inp, v in zip(inputs, rows[best], strict=True)
+    )
+    unbounded = tuple(i.parameter for i in inputs if i.distribution not in BOUNDED)
+    closing, seal = outcomes[best][0][0], outcomes[best][0][1]
+    not_sealed = sum(o[0][1] is None for o in outcomes)
+    return WorstCase(corner, how, len(rows), closing, seal, not unbounded, unbounded, not_sealed)
+
+
 def method_text(study: UncertaintyStudy) -> str:
     return (
         f"Latin hypercube (scipy.stats.qmc.LatinHypercube) of {len(study.inputs)} inputs "
@@ -296,10 +340,18 @@ def uncertainty_study(
     rows = np.vstack([oat_rows, values])
     outcomes = _run_rows(ex, params, study.inputs, rows, scenarios, t_end, progress)
     oat, sample = outcomes[: len(oat_rows)], outcomes[len(oat_rows) :]
-    spreads = tuple(
-        _scenario_spread(params, study, sid, k, (values, sample), oat, applicable, nominal.get(sid))
-        for k, sid in enumerate(scenarios)
-    )
+    spreads = []
+    simulations = len(rows) * len(scenarios)
+    for k, sid in enumerate(scenarios):
+        spread = _scenario_spread(
+            params, study, sid, k, (values, sample), oat, applicable, nominal.get(sid)
+        )
+        corners, how = corner_rows(study.inputs, oat, k)
+        progress(f"uncertainty: {sid}: {len(corners)} worst-corner runs")
+        ran = _run_rows(ex, params, study.inputs, corners, [sid], t_end, quiet)
+        simulations += len(corners)
+        worst = worst_case(study.inputs, corners, how, ran)
+        spreads.append(dataclasses.replace(spread, worst=worst))
     return UncertaintyResult(
         samples=study.samples,
         seed=study.seed,
@@ -307,8 +359,8 @@ def uncertainty_study(
         confidence=study.confidence,
         verdict_on=study.verdict_on,
         inputs=study.inputs,
-        scenarios=spreads,
-        simulations=len(rows) * len(scenarios),
+        scenarios=tuple(spreads),
+        simulations=simulations,
         wall_time=time.perf_counter() - wall0,
         executor=getattr(ex, "name", type(ex).__name__),
     )
