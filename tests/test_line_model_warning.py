@@ -13,6 +13,7 @@ from bopreport.compliance.line_model import (
     LINE_NUMBER_THRESHOLD,
     TOLERANCE,
     LineCheck,
+    cell_notes,
     line_checks,
     line_number,
     lumped_line_warnings,
@@ -94,6 +95,11 @@ def test_2000_m_lines_get_the_plain_warning(tmp_path: Path) -> None:
     assert len(close) == 1 and len(opening) == 1, warnings
     for w in close + opening:
         assert "OPTIMISTIC" in w and "Solver.line_segments = 32" in w
+    # page 1 marks the reported closing time beside it (no check fails: no verdict-box line)
+    notes = cell_notes(params, lines)
+    assert notes[("scenario_1", "closing_time")].startswith("OPTIMISTIC: 7.")
+    assert ("opening", "closing_time") in notes
+    assert page_one_line(params, [], lines) is None
     # the segmented times are later than the lumped beyond the tolerance (the waves must
     # cross 2 km and come back before the chamber sees the full supply)
     by = {lc.scenario: lc for lc in lines}

@@ -189,8 +189,10 @@ def lumped_line_warnings(
 def page_one_line(
     params: Parameters, checks: Iterable[Check], lines: Iterable[LineCheck]
 ) -> str | None:
-    """Page 1's short form of :func:`lumped_line_warnings` (the verdict box has room for
-    one line): each optimistic time with the segmented one; None when there is none."""
+    """The verdict box's line, where the segmented check changes a check's outcome or
+    could not run: each optimistic time with the segmented one and the check it fails;
+    None otherwise (then :func:`cell_notes` marks the times in page 1's tables, which
+    costs no line on a full page)."""
     if params.solver.line_segments > 1:
         return None
     checks = list(checks)
@@ -212,10 +214,25 @@ def page_one_line(
             )
     if unchecked:
         items.append(f"{', '.join(unchecked)} unchecked (the segmented run failed)")
-    if not items:
+    if not unchecked and not any("FAILS" in i for i in items):
         return None
     return (
         f"lumped times optimistic beyond {_pc(TOLERANCE, 0)}: "
         + "; ".join(items)
         + f"; Solver.line_segments = {2 * CHECK_SEGMENTS} for the converged times."
     )
+
+
+def cell_notes(params: Parameters, lines: Iterable[LineCheck]) -> dict[tuple[str, str], str]:
+    """(scenario, "closing_time" | "seal_time") -> the note beside a lumped time in the
+    report's tables where the segmented check found it early beyond the tolerance:
+    ``OPTIMISTIC: 4.93 s with segmented lines, +2.0 %``."""
+    if params.solver.line_segments > 1:
+        return {}
+    return {
+        (lc.scenario, q): (
+            f"OPTIMISTIC: {lc.segmented[q]:.2f} s with segmented lines, +{_pc(frac)}"
+        )
+        for lc in lines
+        for q, frac in lc.early().items()
+    }

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from bopreport.compliance.accumulator import PRECHARGE_MARGIN_SOURCE
-from bopreport.compliance.line_model import page_one_line
+from bopreport.compliance.line_model import cell_notes, page_one_line
 from bopreport.report import answers as ans
 from bopreport.report import (
     echo,
@@ -34,6 +34,7 @@ from bopreport.report.format import (
     fmt_datetime,
     fmt_pressure,
     fmt_sig,
+    scenario_title,
     text_or_dash,
     user_units,
 )
@@ -207,6 +208,17 @@ def build_context(build: BuildResult) -> ReportContext:
         return _build_context(build)
 
 
+def _noted(row, sid: str, notes: dict[tuple[str, str], str]):
+    """A table row (page 1's answers, section 1.2's scenarios) with the line model's note
+    beside each lumped time that the segmented check found optimistic."""
+    changes = {
+        q: f"{getattr(row, q)} ({notes[(sid, q)]})"
+        for q in ("closing_time", "seal_time")
+        if (sid, q) in notes
+    }
+    return dataclasses.replace(row, **changes) if changes else row
+
+
 def _build_context(build: BuildResult) -> ReportContext:
     p = build.parameters
     proj = p.project
@@ -226,6 +238,9 @@ def _build_context(build: BuildResult) -> ReportContext:
         for row, c in zip(checks, build.checks, strict=True)
     )
     scenarios, stalls, not_run = sections.scenario_rows(build, statements)
+    notes = cell_notes(p, build.line_checks)
+    by_title = {scenario_title(sid): sid for sid in build.scenarios}
+    scenarios = [_noted(row, row.id, notes) for row in scenarios]
     operator, operator_css = summary.operator_text(build.operator_pressure)
     plot_sections, curves = sections.plot_sections(build, statements)
     margins = tuple(pressure.margin_block(m, build) for m in build.pressure_margins)
@@ -294,7 +309,12 @@ def _build_context(build: BuildResult) -> ReportContext:
         quantile_cells=tuple(unc.quantile_cell(build.uncertainty, c) for c in build.checks),
         measurements=_measurements(build, 1 + _figure_count(plot_sections, curves)),
         conditions=summary.conditions(build),
-        answers=summary.answer_rows(build, {r.id: (r.status, r.status_class) for r in scenarios}),
+        answers=tuple(
+            _noted(row, by_title.get(row.title, ""), notes)
+            for row in summary.answer_rows(
+                build, {r.id: (r.status, r.status_class) for r in scenarios}
+            )
+        ),
         revisions=summary.revisions(build, date),
         schematic_uri=schematic.circuit_uri(p),
         operator=operator,
