@@ -32,6 +32,7 @@ STAGES = (
     ("reading and validating", "read and validate"),
     ("simulating", "scenarios"),
     ("assessing", "assess"),
+    ("line model", "line model check"),
     ("uncertainty", "uncertainty study"),
     ("comparing with", "measurements"),
     ("calibration", "measurements"),
