@@ -32,7 +32,7 @@ from bopreport.compliance.limits import (
     override_text,
     set_reason,
 )
-from bopreport.compliance.line_model import lumped_line_warning
+from bopreport.compliance.line_model import line_checks, lumped_line_warnings
 from bopreport.compliance.operator import operator_pressure_check
 from bopreport.compliance.regulatory import regulatory_quantities
 from bopreport.compliance.requirement import seal_assumption_warning
@@ -245,15 +245,10 @@ def build(
     progress("assessing the results")
     overrides = limit_overrides(params)
     warnings = all_warnings(loaded, results)
-    warnings += tuple(
-        w
-        for w in (
-            seal_assumption_warning(params),
-            sizing_warning(sizing),
-            lumped_line_warning(params, checks),
-        )
-        if w
-    )
+    progress("line model: checking the lumped lines")
+    lines = line_checks(params, results)
+    warnings += tuple(w for w in (seal_assumption_warning(params), sizing_warning(sizing)) if w)
+    warnings += lumped_line_warnings(params, checks, lines)
     if operator is not None and not operator.passed:
         warnings += (f"operator: {operator.message}",)
     warnings += sequence_warnings(sequences)
@@ -284,6 +279,7 @@ def build(
         answers=answers,
         operator_pressure=operator,
         sequences=sequences,
+        line_checks=tuple(lines),
     )
 
 

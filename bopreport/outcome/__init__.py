@@ -49,6 +49,7 @@ from bopreport.outcome.studies import (
     Sensitivity,
     Spread,
     UncertaintyResult,
+    WorstCase,
 )
 
 __all__ = [
@@ -82,4 +83,5 @@ __all__ = [
     "TraceOverlay",
     "UncertaintyResult",
     "Verdict",
+    "WorstCase",
 ]

@@ -61,3 +61,5 @@ class BuildResult:
     operator_pressure: OperatorPressureCheck | None = None
     # the stack's sequences (Sequences sheet; empty without one): docs/contract.md section 5
     sequences: tuple[SequenceResult, ...] = ()
+    # the lumped lines' check against a coarse segmented run (compliance.line_model.LineCheck)
+    line_checks: tuple[Any, ...] = ()
