@@ -61,7 +61,7 @@ from bopreport.results_json import (
 )
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, SCENARIO_2, SCENARIOS
-from bopreport.simulation.solver import simulate
+from bopreport.simulation.solver import simulate, simulate_times
 from bopreport.studies import Progress, calibration, quiet
 from bopreport.studies.acceptance import compare, measurements_result
 from bopreport.studies.regulator import regulator_study
@@ -246,7 +246,7 @@ def build(
     overrides = limit_overrides(params)
     warnings = all_warnings(loaded, results)
     progress("line model: checking the lumped lines")
-    lines = line_checks(params, results)
+    lines = line_checks(params, results, simulate_times)
     warnings += tuple(w for w in (seal_assumption_warning(params), sizing_warning(sizing)) if w)
     warnings += lumped_line_warnings(params, checks, lines)
     if operator is not None and not operator.passed:

@@ -21,7 +21,7 @@ from bopreport.compliance.line_model import (
     round_trip,
 )
 from bopreport.outcome import Check
-from bopreport.simulation.solver import simulate
+from bopreport.simulation.solver import simulate, simulate_times
 from bopreport.workbook.validate import load_parameters
 from tests.conftest import ROOT, make_edited
 
@@ -86,7 +86,7 @@ def test_2000_m_lines_get_the_plain_warning(tmp_path: Path) -> None:
     # 2 x ~2,085 m at ~1,460 m/s is ~2.9 s against a ~7 s close: far above the threshold
     for sid, r in results.items():
         assert line_number(params, sid, r.closing_time) > 10 * LINE_NUMBER_THRESHOLD
-    lines = line_checks(params, results)
+    lines = line_checks(params, results, simulate_times)
     assert {lc.scenario for lc in lines} == {"scenario_1", "opening"}
     assert all(lc.segments == CHECK_SEGMENTS for lc in lines)
     warnings = lumped_line_warnings(params, [], lines)
@@ -151,4 +151,4 @@ def test_within_tolerance_below_threshold_and_segmented_builds_are_quiet() -> No
     assert len(lumped_line_warnings(params, [], [beyond])) == 1
     segmented = replace(params, solver=replace(params.solver, line_segments=32))
     assert lumped_line_warnings(segmented, [], [beyond]) == ()
-    assert line_checks(segmented, {}) == []
+    assert line_checks(segmented, {}, simulate_times) == []

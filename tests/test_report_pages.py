@@ -54,11 +54,13 @@ def thesis(tmp_path_factory: pytest.TempPathFactory) -> SimpleNamespace:
 
 
 def test_thesis_report_within_fifteen_pages(thesis) -> None:
-    """Issue 12: "the report of the thesis case stays within about 15 pages" (it was 22:
-    forced page breaks, duplicated tables, a half-empty page before the figures). It is
-    16 now, the last page holding only the FAT/SAT test record: the bound is 16 so that a
-    regression to the old layout fails; reaching 15 is still open."""
-    assert len(thesis.pages) <= 16, len(thesis.pages)
+    """"The report of the thesis case stays within about 15 pages" (it was 22: forced page
+    breaks, duplicated tables, a half-empty page before the figures). It was 16; the
+    line-model check, the uncertainty study's worst corner, the seal-off assumption and the
+    sizing's new rows added a page of text (the last page holds the end of the FAT/SAT
+    test record). The bound is 17 so that a regression to the old layout fails; reaching
+    15 is still open."""
+    assert len(thesis.pages) <= 17, len(thesis.pages)
 
 
 def test_no_table_is_printed_twice(thesis) -> None:

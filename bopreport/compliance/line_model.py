@@ -25,8 +25,9 @@ a check that passes on the lumped time but not on the segmented one is named as 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from typing import Any
 
 from bopreport.errors import SimulationError
 from bopreport.hydraulics.compliance import wave_speed
@@ -95,11 +96,13 @@ class LineCheck:
         return out
 
 
-def line_checks(params: Parameters, results: dict[str, Result]) -> list[LineCheck]:
+def line_checks(
+    params: Parameters, results: dict[str, Result], simulate_times: Callable[..., Any]
+) -> list[LineCheck]:
     """Lambda of each scenario that has a time; the segmented check where it is above the
-    threshold. Nothing when the build already runs segmented lines."""
-    from bopreport.simulation.solver import simulate_times  # solver imports compliance
-
+    threshold. Nothing when the build already runs segmented lines. ``simulate_times`` is
+    :func:`bopreport.simulation.solver.simulate_times`, passed in by the pipeline (the
+    solver's module imports compliance, so compliance may not import it back)."""
     if params.solver.line_segments > 1:
         return []
     seg_params = dataclasses.replace(
