@@ -55,6 +55,18 @@ MARKS = {
     "test_hostile_files.py": ("pdf", "slow"),
     "test_calibration.py": ("slow",),
     "test_validation_guards.py": ("slow",),
+    # 20-110 s of CPU each in the fast subset's duration listing (2026-12-22)
+    "test_stack_workbook.py": ("slow",),
+    "test_workbook.py": ("slow",),
+    "test_false_pass.py": ("slow",),
+    "test_bad_physics.py": ("slow",),
+    "test_measurements.py": ("slow",),
+    "test_stack_sequence.py": ("slow",),
+    "test_progress.py": ("slow",),
+    "test_cli.py": ("slow",),
+    "test_template_sources.py": ("slow",),
+    "test_report_tables.py": ("pdf", "slow"),
+    "test_kernel_cache.py": ("kernel",),
 }
 
 
