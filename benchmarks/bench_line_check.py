@@ -12,29 +12,19 @@ the line number 2T/t of scenario 1 and the opening, the lumped and segmented (N 
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
 import tempfile
-import time
 from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.bench_segmented import cpu as _cpu  # noqa: E402
 from bopreport.compliance.line_model import line_checks, line_number  # noqa: E402
 from bopreport.simulation.solver import simulate, simulate_times  # noqa: E402
 from bopreport.workbook.validate import load_parameters  # noqa: E402
 from tests.conftest import make_edited  # noqa: E402
-
-
-def _cpu(fn, repeat: int):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.process_time()
-        out = fn()
-        times.append(time.process_time() - t0)
-    return statistics.median(times), out
 
 
 def main() -> None:
@@ -63,7 +53,7 @@ def main() -> None:
                     flush=True,
                 )
         results = {sid: simulate(params, sid) for sid in ("scenario_1", "scenario_2", "opening")}
-        cpu, _ = _cpu(lambda p=params, r=results: line_checks(p, r), args.repeat)
+        cpu, _ = _cpu(lambda p=params, r=results: line_checks(p, r, simulate_times), args.repeat)
         print(f"{length:6.0f} m the build's check (line_checks): CPU median {cpu:.2f} s")
 
 
