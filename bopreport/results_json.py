@@ -18,6 +18,7 @@ from bopreport.outcome import BuildResult, CalibrationResult, Check, SequenceRes
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import SCENARIOS
 from bopreport.text.findings import sentence
+from bopreport.text.outcome import message
 from bopreport.text.warnings import result_warnings
 
 
@@ -49,7 +50,9 @@ def _not_run(sid: str, why: str) -> dict[str, Any]:
 def results_json(build: BuildResult) -> dict[str, Any]:
     """results.json (docs/contract.md section 3) with the extra sections the report uses."""
     params = build.parameters
-    scenarios = [r.to_dict(warnings=result_warnings(r)) for r in build.scenarios.values()]
+    scenarios = [
+        r.to_dict(message=message(r), warnings=result_warnings(r)) for r in build.scenarios.values()
+    ]
     scenarios += [_not_run(sid, why) for sid, why in build.skipped.items()]
     doc = {
         "tool": {"name": "bopreport", "version": build.tool_version},
@@ -107,7 +110,7 @@ def simulate_document(
     verdict: Verdict,
 ) -> dict[str, Any]:
     """``bopreport simulate --json``: the scenarios that ran and were skipped, the checks."""
-    scen = [r.to_dict(warnings=result_warnings(r)) for r in results.values()]
+    scen = [r.to_dict(message=message(r), warnings=result_warnings(r)) for r in results.values()]
     scen += [
         {"id": sid, "run": False, "message": f"not run: {why}"} for sid, why in skipped.items()
     ]

@@ -37,10 +37,13 @@ ALLOWED: dict[str, set[str]] = {
     # validation checks a cameron_eb702d pipe against (workbook/oem.py, issue 13)
     "workbook": BASE | {"inputs", "parameters", "units", "hydraulics"},
     "simulation": BASE | {"hydraulics", "parameters"},
-    "outcome": BASE | {"inputs", "parameters", "simulation", "compliance"},
-    "compliance": BASE | {"simulation", "hydraulics", "parameters", "outcome", "units"},
+    "outcome": BASE | {"inputs", "parameters", "simulation"},
+    # text: compliance and studies quote a run's outcome (text.outcome) in their own SI
+    # sentences, from the formatter results.json and the report use, never a copy
+    "compliance": BASE | {"simulation", "hydraulics", "parameters", "outcome", "units", "text"},
     # units: a study's messages name pressures in the workbook's units, as compliance's do
-    "studies": BASE | {"simulation", "compliance", "parameters", "outcome", "hydraulics", "units"},
+    "studies": BASE
+    | {"simulation", "compliance", "parameters", "outcome", "hydraulics", "units", "text"},
     # text: the one place sentences are made (findings and answers in the user's units);
     # it reads result records and unit tables, never the stages that computed them
     "text": BASE | {"units", "parameters", "outcome"} | PUBLIC,
@@ -248,9 +251,10 @@ def test_checker_finds_a_cycle(tmp_path: Path) -> None:
     root = _fake_package(
         tmp_path,
         {
+            # within one layer every import is allowed, so only the cycle check sees it
             "compliance/__init__.py": "",
-            "compliance/a.py": "from bopreport.outcome import T\n",
-            "outcome.py": "from bopreport.compliance.a import U\n",
+            "compliance/a.py": "from bopreport.compliance.b import T\n",
+            "compliance/b.py": "from bopreport.compliance.a import U\n",
         },
     )
     problems, graph = check_package(root)

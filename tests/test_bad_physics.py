@@ -33,6 +33,7 @@ from bopreport.errors import SimulationError
 from bopreport.simulation.results import Result
 from bopreport.simulation.solver import simulate
 from bopreport.studies.regulator import with_regulator
+from bopreport.text.outcome import message as run_message
 from bopreport.workbook.validate import load_workbook
 from tests.conftest import THESIS, make_edited
 
@@ -106,8 +107,8 @@ def assert_clear_result(r: Result, params, t_end: float) -> None:
     a message never states a negative shortfall.
     """
     stroke = params.cylinder.stroke
-    assert r.message.strip(), "every result carries a message"
-    assert "short by -" not in r.message, r.message
+    assert run_message(r).strip(), "every result carries a message"
+    assert "short by -" not in run_message(r), run_message(r)
     names = [e.name for e in r.events]
     t, x = np.asarray(r.t), np.asarray(r.series["x"])
     assert np.all(np.isfinite(x)) and t[-1] <= t_end * (1 + 1e-9)
@@ -129,7 +130,7 @@ def assert_clear_result(r: Result, params, t_end: float) -> None:
         assert r.stalled
         assert float(np.max(x)) < stroke * (1.0 - 1e-4) + 1e-9, "at full stroke, yet not closed"
     err = work_energy_error(r, params.cylinder)
-    assert abs(err) < 0.01, f"{r.scenario}: work-energy error {err:+.3g} ({r.message[:80]})"
+    assert abs(err) < 0.01, f"{r.scenario}: work-energy error {err:+.3g} ({run_message(r)[:80]})"
 
 
 def load_ok(path: Path):
@@ -277,7 +278,7 @@ def test_edges_of_the_valid_ranges_simulate(tmp_path):
         "bulk_high": {"Fluid": {"bulk_modulus": (5e10, "Pa")}},
     }.items():
         results = run_closing(load_ok(workbook(tmp_path, params, name=f"{name}.xlsx")))
-        assert results["scenario_1"].closed, (name, results["scenario_1"].message)
+        assert results["scenario_1"].closed, (name, run_message(results["scenario_1"]))
 
 
 def test_capillary_line_10_km_long_does_not_close(tmp_path):
@@ -290,7 +291,7 @@ def test_capillary_line_10_km_long_does_not_close(tmp_path):
     r = run_closing(loaded, ("scenario_1",))["scenario_1"]
     assert time.perf_counter() - t0 < WALL
     assert not r.closed
-    assert "not closed within 90 s" in r.message
+    assert "not closed within 90 s" in run_message(r)
     assert float(np.max(r.series["x"])) < 1e-3  # the ram barely moves
 
 
@@ -349,7 +350,7 @@ def test_slow_ram_does_not_shear_a_pipe_its_force_cannot(tmp_path):
     work-energy check in assert_clear_result catches that (error -0.93)."""
     loaded = load_ok(workbook(tmp_path, {"Fluid": {"kinematic_viscosity": (3e-3, "m^2/s")}}))
     r = run_closing(loaded, ("scenario_2",))["scenario_2"]  # asserts the work-energy balance
-    assert not r.closed and "cannot shear" in r.message
+    assert not r.closed and "cannot shear" in run_message(r)
 
 
 @pytest.mark.parametrize("mass", [0.001, 100_000.0])
@@ -362,7 +363,7 @@ def test_ram_of_one_gram_or_100_tonnes_closes_in_a_flow_limited_time(
     loaded = load_ok(workbook(tmp_path, {"Cylinder": {"moving_mass": (mass, "kg")}}))
     _issue(loaded, "warning", "Cylinder", "B6", "is outside the usual range")
     r = run_closing(loaded)["scenario_1"]
-    assert r.closed and r.seal_time is not None, r.message
+    assert r.closed and r.seal_time is not None, run_message(r)
     assert r.closing_time == pytest.approx(thesis_closing_time, rel=0.10)
 
 
@@ -391,7 +392,7 @@ def test_regulator_below_the_well_load_stalls_with_the_shortfall(tmp_path):
     for r in results.values():
         assert not r.closed and r.stalled
         assert r.event_time("stalled") is not None
-        assert "does not close" in r.message and "short by" in r.message
+        assert "does not close" in run_message(r) and "short by" in run_message(r)
         assert float(np.max(r.series["x"])) < 1e-3
 
 

@@ -13,6 +13,7 @@ from bopreport.constants import P_ATM
 from bopreport.simulation.model import Model
 from bopreport.simulation.scenarios import SCENARIO_1
 from bopreport.simulation.solver import simulate
+from bopreport.text.outcome import message as run_message
 from bopreport.text.warnings import result_warnings
 from tests.simcases import accumulator_supply, simple_case, thesis_case
 
@@ -224,7 +225,7 @@ def test_two_operators_on_one_laminar_line_take_twice_as_long():
     t1_expected = 0.1 * math.pi / 4 * 0.1**2 / Q
     r1 = simulate(simple_case())
     r2 = simulate(simple_case(operators=2))
-    assert r2.closed, r2.message
+    assert r2.closed, run_message(r2)
     assert r2.closing_time == pytest.approx(2 * t1_expected, rel=0.02)
     assert r2.closing_time / r1.closing_time == pytest.approx(2.0, rel=0.02)
     # the line flow is the same (pressure-fixed); the ram moves at half the speed
@@ -238,7 +239,7 @@ def test_two_operators_close_volume_is_twice_the_swept_volume():
     # Conservation with N operators: the fluid into the (N-fold) close-chamber node
     # is N A_c S plus compression; the built-in check (N A_c S reference) stays quiet.
     r = simulate(thesis_case(operators=2))
-    assert r.closed, r.message
+    assert r.closed, run_message(r)
     assert r.close_volume == pytest.approx(2 * math.pi / 4 * 0.3**2 * 0.5, rel=0.05)
     assert not any("volume check" in w for w in result_warnings(r))
 
@@ -254,9 +255,9 @@ def test_shear_stall_force_is_per_operator():
     one = simulate(thesis_case(drill_pipe=drill_pipe_5_5_s135()), "scenario_2")
     two = simulate(thesis_case(drill_pipe=drill_pipe_5_5_s135(), operators=2), "scenario_2")
     assert two.stalled and not two.closed
-    assert two.message.startswith("cannot shear: needs 2029.")
-    assert "per operator (2 operators)" in two.message
-    assert "can give 731.0 kN at the regulator pressure 10.34 MPa" in two.message
+    assert run_message(two).startswith("cannot shear: needs 2029.")
+    assert "per operator (2 operators)" in run_message(two)
+    assert "can give 731.0 kN at the regulator pressure 10.34 MPa" in run_message(two)
     for key in ("available_force", "resisting_force", "required_regulator_pressure_shear"):
         assert two.quasi_static[key] == pytest.approx(one.quasi_static[key], rel=1e-9)
     x_contact = 0.5 - 5.5 * 0.0254 / 2

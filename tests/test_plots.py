@@ -18,12 +18,29 @@ from bopreport.outcome import ClosingCurve
 from bopreport.report import plots
 from bopreport.report.figures import figure_plan
 from bopreport.report.format import prefs_for, user_units
+from bopreport.simulation.findings import Finding
 from bopreport.simulation.results import Event, Result
 
 STROKE = 0.5  # [m]
 T_CLOSE = 5.0  # [s]
 T_SEAL = 5.4  # [s]
 P_SET = 1.0e7  # [Pa]
+
+
+# a ram at rest at 0.2 m of its 0.5 m stroke, 90 kN against the 30 kN the supply gives
+STALL = Finding(
+    "run_does_not_move",
+    where="close",
+    values={
+        "travel": 0.2,
+        "stroke": 0.5,
+        "available": 30e3,
+        "resisting": 90e3,
+        "supply": 10e6,
+        "required": 30e6,
+        "operators": 1.0,
+    },
+)
 
 
 def _result(bank: bool = False, closed: bool = True) -> Result:
@@ -65,7 +82,9 @@ def _result(bank: bool = False, closed: bool = True) -> Result:
         stalled=not closed,
         closing_time=T_CLOSE if closed else None,
         seal_time=T_SEAL if closed else None,
-        message="closed" if closed else "stalls at 200 mm: needs 90 kN, can give 30 kN",
+        outcome=Finding("run_sealed", t0=T_CLOSE, t1=T_SEAL, values={"seal_pressure": 1e7})
+        if closed
+        else STALL,
         t=t,
         series=series,
         units=units,
@@ -140,7 +159,8 @@ def test_stalled_response_says_so_and_marks_no_closing() -> None:
     texts = [t.get_text() for ax in fig.axes for t in ax.texts]
     assert any(t.startswith("STALLED") for t in texts)
     (caption,) = [c for k, c, _ in figure_plan(_result(closed=False)) if k == "response"]
-    assert "STALLED: stalls at 200 mm: needs 90 kN, can give 30 kN." in caption
+    # the stall's own words in the report's units (mm): 0.2 m of a 0.5 m stroke
+    assert "STALLED: does not close: the ram stopped at 200 mm of 500 mm." in caption
     panels = [ax for ax in fig.axes if ax.get_ylabel() not in ("", "psi")]
     assert "closed" not in panels[0].get_title(loc="left")  # no closing time to mark
 

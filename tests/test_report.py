@@ -210,7 +210,7 @@ def test_verdict_and_every_check(text: str, build: BuildResult) -> None:
 def test_closing_times_match_results(text: str, build: BuildResult) -> None:
     summary = text[: text.index("2 Pressure margins")]
     for sid, result in build.scenarios.items():
-        d = result.to_dict(warnings=())
+        d = result.to_dict(message="", warnings=())
         if d["closing_time_s"] is None:
             assert "not reached" in summary
         else:

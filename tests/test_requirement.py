@@ -20,6 +20,7 @@ from bopreport.simulation.requirement import (
     static_balance,
 )
 from bopreport.simulation.solver import simulate
+from bopreport.text.outcome import message as run_message
 from tests.simcases import thesis_case
 
 A_CLOSE = math.pi / 4 * 0.3**2
@@ -52,7 +53,7 @@ def test_solver_stall_message_quotes_the_static_balance():
     r = simulate(p)
     b = static_balance(p, "close", 0.1e6)
     assert r.quasi_static["required_regulator_pressure"] == b.required_pressure
-    assert f"{b.required_pressure / 1e6:.3f} MPa at the regulator" in r.message
+    assert f"{b.required_pressure / 1e6:.3f} MPa at the regulator" in run_message(r)
 
 
 def test_coulomb_friction_breaks_away_at_its_coulomb_force():

@@ -160,7 +160,7 @@ def test_the_full_solve_records_the_public_path() -> None:
     assert r.solver["path"] == "scipy solve_ivp"
     assert r.solver["fast_path_unavailable"] is None
     # results.json's solver fields are unchanged (docs/contract.md)
-    assert "path" not in r.to_dict(warnings=())["solver"]
+    assert "path" not in r.to_dict(message="", warnings=())["solver"]
 
 
 # ------------------------------------------------------------------ faults inside a solve

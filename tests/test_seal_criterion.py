@@ -20,6 +20,7 @@ from bopreport.constants import PSI
 from bopreport.simulation.requirement import seal_criterion
 from bopreport.simulation.solver import simulate
 from bopreport.studies.regulator import search_ceiling, with_regulator
+from bopreport.text.outcome import message as run_message
 from bopreport.workbook.validate import load_parameters
 from tests.conftest import ROOT
 
@@ -65,9 +66,11 @@ def test_a_bank_that_runs_dry_does_not_seal_and_fails(edited) -> None:
     assert r.seal_pressure == pytest.approx(0.9 * 1500 * PSI, rel=1e-12)
     assert r.seal_basis == "reference_fraction"
     assert r.seal_time is None and r.closing_time is None and not r.closed
-    assert r.message.startswith("does not close: the ram stopped at")
-    assert "the bank has run down to" in r.message and "-0.000" not in r.message
-    assert f"it has delivered all {stored * 1e3:.1f} L it holds above its precharge" in r.message
+    assert run_message(r).startswith("does not close: the ram stopped at")
+    assert "the bank has run down to" in run_message(r) and "-0.000" not in run_message(r)
+    assert f"it has delivered all {stored * 1e3:.1f} L it holds above its precharge" in run_message(
+        r
+    )
     applicable, _ = governing_limits(params)
     checks = time_checks(params, applicable, {"scenario_1": r})
     assert checks and not any(c.passed for c in checks)
@@ -110,7 +113,7 @@ def test_a_given_seal_pressure_wins_and_one_above_the_supply_never_seals(edited)
     assert r.seal_basis == "given"
     assert r.seal_pressure == pytest.approx(1600 * PSI, rel=1e-12)
     assert r.closing_time is not None and r.seal_time is None  # 1600 > 1500 psi set point
-    assert "the supply holds at most 10.34 MPa (1,500 psi) there" in r.message
+    assert "the supply holds at most 10.34 MPa (1,500 psi) there" in run_message(r)
 
 
 def test_the_fraction_is_of_the_reference_not_of_the_drooping_bank() -> None:

@@ -30,6 +30,7 @@ from bopreport.simulation.credit import quasi_static_speed
 from bopreport.simulation.requirement import chamber_pressures
 from bopreport.simulation.solver import simulate
 from bopreport.studies.regulator import minimum_regulator_pressure
+from bopreport.text.outcome import message as run_message
 from bopreport.workbook.validate import load_parameters
 from tests.conftest import NO_STUDY, make_edited
 
@@ -81,10 +82,10 @@ def test_780_kN_is_not_credited(edited) -> None:
     assert (r.closed, r.stalled, r.closing_time, r.seal_time) == (False, True, None, None)
     assert r.termination == "not_credited"
     assert c.dynamic_closing_time > 0 and c.dynamic_seal_time > c.dynamic_closing_time
-    assert "sheared only by a transient surge of" in r.message
-    assert "not credited" in r.message
-    assert "1,619 psi" in r.message  # the pressure that would shear statically
-    d = r.to_dict(warnings=())
+    assert "sheared only by a transient surge of" in run_message(r)
+    assert "not credited" in run_message(r)
+    assert "1,619 psi" in run_message(r)  # the pressure that would shear statically
+    d = r.to_dict(message="", warnings=())
     assert d["closing_time_s"] is None and d["termination"] == "not_credited"
     assert d["shear_credit"]["credited"] is False
 
@@ -122,7 +123,7 @@ def test_the_research_option_credits_the_surge_and_says_so(edited) -> None:
     c = r.shear_credit
     assert c is not None and c.credited and c.dynamic_credit and not c.quasi_static
     assert r.termination == "closed" and r.closing_time == c.dynamic_closing_time
-    assert "credited only because Solver.credit_dynamic_shear = yes" in r.message
+    assert "credited only because Solver.credit_dynamic_shear = yes" in run_message(r)
     _, reason = final_verdict([], (), params.supply.gas_model, {"scenario_2": r})
     assert "research option" in reason
 

@@ -13,6 +13,7 @@ from bopreport.errors import SimulationError
 from bopreport.parameters import Friction, SolverSettings
 from bopreport.simulation.results import Result
 from bopreport.simulation.solver import simulate
+from bopreport.text.outcome import message as run_message
 from bopreport.text.warnings import result_warnings
 from tests.simcases import (
     PSI,
@@ -45,7 +46,7 @@ def s1() -> Result:
 
 def closing_time(params) -> float:
     r = simulate(params, "scenario_1")
-    assert r.closed, r.message
+    assert r.closed, run_message(r)
     return r.closing_time
 
 
@@ -80,7 +81,7 @@ def test_result_fields_and_series(s1):
 
 
 def test_to_dict_has_the_contract_fields(s1):
-    d = s1.to_dict(warnings=())
+    d = s1.to_dict(message="", warnings=())
     assert set(d) >= CONTRACT_FIELDS
     assert {"method", "rhs_evaluations", "wall_time_s"} <= set(d["solver"])
     assert d["closing_time_s"] == s1.closing_time
@@ -97,9 +98,9 @@ def test_termination_and_correlations(s1):
     assert names[:2] == ["Hagen_Poiseuille", "Colebrook_1939"]
     assert "Stribeck" in names and "Haider_Levenspiel_1989" in names
     assert "shear_distortion_energy" not in names  # scenario 1: no pipe
-    colebrook = s1.to_dict(warnings=())["correlations"][1]
+    colebrook = s1.to_dict(message="", warnings=())["correlations"][1]
     assert colebrook["ranges"][0] == {"quantity": "Re", "low": 4e3, "high": 1e8, "unit": "-"}
-    assert s1.to_dict(warnings=())["termination"] == "closed"
+    assert s1.to_dict(message="", warnings=())["termination"] == "closed"
     assert simulate(thesis_case(), "opening").termination == "opened"
     assert simulate(thesis_case(regulator_pressure=0.1e6)).termination == "stalled"
     short = simulate(thesis_case(), t_end=1.0)
@@ -142,7 +143,7 @@ def test_a_pipe_to_shear_makes_the_close_slower():
     p = thesis_case(drill_pipe=drill_pipe_2_375_e75())
     r1 = simulate(p, "scenario_1")
     r2 = simulate(p, "scenario_2")
-    assert r2.closed, r2.message
+    assert r2.closed, run_message(r2)
     assert r2.closing_time > r1.closing_time
     assert r2.drill_pipe and r2.scenario == "scenario_2"
     # the pipe's resistance peaks at its distortion-energy force, 355 kN (simcases); the
@@ -164,8 +165,8 @@ def test_regulator_below_the_quasi_static_requirement_stalls():
     r = simulate(thesis_case(regulator_pressure=0.1e6))
     assert not r.closed and r.stalled
     assert r.closing_time is None and r.seal_time is None
-    assert r.message.startswith("does not close")
-    assert "short by 0.031 MPa" in r.message
+    assert run_message(r).startswith("does not close")
+    assert "short by 0.031 MPa" in run_message(r)
     assert r.quasi_static["required_regulator_pressure"] == pytest.approx(
         (7.5e3 + 0.9e6 * math.pi / 4 * 0.05**2) / (math.pi / 4 * 0.3**2), rel=1e-3
     )
@@ -179,8 +180,8 @@ def test_pipe_it_cannot_shear():
     # the 0.3 m piston gives 10.34 MPa x 0.0707 m^2 = 731 kN.
     r = simulate(thesis_case(drill_pipe=drill_pipe_5_5_s135()), "scenario_2")
     assert not r.closed and r.stalled and r.closing_time is None
-    assert r.message.startswith("cannot shear: needs 2029.")
-    assert "can give 731.0 kN at the regulator pressure 10.34 MPa" in r.message
+    assert run_message(r).startswith("cannot shear: needs 2029.")
+    assert "can give 731.0 kN at the regulator pressure 10.34 MPa" in run_message(r)
     assert r.t[-1] < 30.0
     # it stopped against the pipe, between contact and the peak
     x_contact = 0.5 - 5.5 * 0.0254 / 2
@@ -190,7 +191,7 @@ def test_pipe_it_cannot_shear():
 def test_not_closed_within_the_horizon():
     r = simulate(thesis_case(), t_end=2.0)
     assert not r.closed and r.stalled and r.closing_time is None
-    assert r.message.startswith("not closed within 2 s")
+    assert run_message(r).startswith("not closed within 2 s")
     assert r.t[-1] == pytest.approx(2.0)
 
 
@@ -341,7 +342,7 @@ def test_stalled_ram_friction_does_not_chatter(shear_force, psi):
         else drill_pipe_5_5_s135()
     )
     r = simulate(thesis_case(drill_pipe=pipe, regulator_pressure=psi * PSI), "scenario_2")
-    assert r.stalled and not r.closed, r.message
+    assert r.stalled and not r.closed, run_message(r)
     t_contact = r.event_time("contact")
     t_stall = r.event_time("stalled")
     assert t_contact < t_stall < t_contact + 3.0  # found soon after the ram stops

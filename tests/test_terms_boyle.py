@@ -41,6 +41,7 @@ import pytest
 from bopreport.constants import P_ATM, PSI
 from bopreport.parameters import Circuit, Fluid, Line, Segment
 from bopreport.simulation.solver import simulate
+from bopreport.text.outcome import message as run_message
 from tests.simcases import accumulator_supply, thesis_case
 
 INCH = 0.0254
@@ -68,7 +69,7 @@ def params():
 @pytest.fixture(scope="module")
 def run():
     r = simulate(params())
-    assert r.closed and r.seal_time is not None, r.message
+    assert r.closed and r.seal_time is not None, run_message(r)
     return r
 
 

@@ -28,6 +28,7 @@ from bopreport.simulation.model import Model
 from bopreport.simulation.requirement import chamber_pressures
 from bopreport.simulation.results import Event
 from bopreport.simulation.solver import _Run
+from bopreport.text.findings import sentence
 from tests.simcases import accumulator_supply
 from tests.test_terms_stall import (
     A_C,
@@ -44,6 +45,12 @@ from tests.test_terms_stall import (
     _params,
     _rise,
 )
+
+
+def credit_text(c):
+    """The shear-credit outcome in results.json's words (text.outcome "shear_surge")."""
+    return sentence(credit.finding(c))
+
 
 RG = RHO * G
 HEAD_IN = RG * (_rise("supply") + _rise("close"))
@@ -179,16 +186,16 @@ def test_assess_run_needs_contact_severing_and_a_close() -> None:
 def test_message_says_surge_or_momentum_and_the_verdict() -> None:
     m = Model(_params(), "scenario_2")
     c = credit.assess(m, _evaluate(m, 12e6), T_CONTACT, T_SEVERED, T_CLOSED, T_SEALED)
-    text = credit.message(c)
+    text = credit_text(c)
     assert "transient surge of 4.03 MPa" in text  # 12 MPa less the 7.97 MPa held
     assert "not credited" in text and "sealed at 1.90 s" in text and "closed in 1.70 s" in text
     assert text.index("not credited") < text.index("closed in")
     flat = dataclasses.replace(c, peak_chamber_pressure=c.chamber_available)
-    assert "momentum" in credit.message(flat) and "surge of" not in credit.message(flat)
+    assert "momentum" in credit_text(flat) and "surge of" not in credit_text(flat)
     unsealed = dataclasses.replace(c, dynamic_seal_time=None)
-    assert "sealed at" not in credit.message(unsealed)
+    assert "sealed at" not in credit_text(unsealed)
     opted = dataclasses.replace(c, credited=True, dynamic_credit=True)
-    t2 = credit.message(opted)
+    t2 = credit_text(opted)
     assert t2.startswith("closed in 1.70 s, sealed at 1.90 s (research option)")
     assert "credit_dynamic_shear = yes" in t2
 

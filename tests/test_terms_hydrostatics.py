@@ -39,6 +39,7 @@ import pytest
 from bopreport.constants import G
 from bopreport.parameters import Circuit, Fluid, Line, Segment
 from bopreport.simulation.solver import simulate
+from bopreport.text.outcome import message as run_message
 from tests.simcases import simple_case
 
 RHO, NU = 900.0, 1.0e-3
@@ -121,7 +122,7 @@ LIFTS = [
 def test_elevation_changes_the_time_by_rho_g_dz(dz, operation, level):
     opening = operation == "opening"
     r = simulate(case(dz), "opening" if opening else "scenario_1")
-    assert r.closed, r.message
+    assert r.closed, run_message(r)
     ratio = expected_time(dz, opening) / expected_time({}, opening)
     assert abs(ratio - 1.0) > 0.1  # the term is large enough to be seen
     assert r.closing_time / level[operation] == pytest.approx(ratio, rel=3e-3)

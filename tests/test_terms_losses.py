@@ -16,6 +16,7 @@ from bopreport.hydraulics.fittings import minor_loss
 from bopreport.parameters import Component, Fluid, Line, Segment, Supply
 from bopreport.simulation.lines import LineModel, line_loss
 from bopreport.simulation.solver import simulate
+from bopreport.text.outcome import message as run_message
 from tests.simcases import simple_case
 
 
@@ -114,7 +115,7 @@ def k_time(K: float) -> float:
 @pytest.mark.parametrize("K", [5.0, 10.0, 40.0])
 def test_closing_time_follows_the_K_definition(K):
     r = simulate(k_case(K))
-    assert r.closed, r.message
+    assert r.closed, run_message(r)
     assert r.closing_time == pytest.approx(k_time(K), rel=0.01)
 
 

@@ -17,6 +17,7 @@ import dataclasses
 import pytest
 
 from bopreport.simulation.solver import simulate
+from bopreport.text.outcome import message as run_message
 from bopreport.workbook.validate import load_parameters
 from tests.conftest import THESIS
 
@@ -38,7 +39,7 @@ def test_scenario_1_in_the_range_of_the_thesis(params):
 def test_scenario_2_cannot_shear_the_corrected_pipe(params):
     r = simulate(params, "scenario_2")
     assert not r.closed and r.stalled and r.closing_time is None
-    assert r.message.startswith("cannot shear")
+    assert run_message(r).startswith("cannot shear")
     # the ram stops at the pipe: contact at S - OD/2 = 0.5 - 0.06985 = 0.430 m, and it
     # cannot pass the rise to the peak (0.15 OD = 21 mm further)
     assert 0.430 <= float(r.series["x"][-1]) <= 0.430 + 0.15 * 0.1397 + 1e-3

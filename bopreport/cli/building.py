@@ -240,6 +240,7 @@ def _print_closings(result: Any) -> None:
         unit_prefs,
     )
     from bopreport.report.format import UnitPrefs, user_units
+    from bopreport.text.outcome import message as run_message
 
     # getattr: a stand-in build (tests) may carry only the scenarios
     answers = {a.scenario: a for a in getattr(result, "answers", ())}
@@ -255,7 +256,7 @@ def _print_closings(result: Any) -> None:
             if r.closed and r.seal_time is not None and not research:
                 click.echo(f"  {sid}: closed {r.closing_time:.2f} s, sealed {r.seal_time:.2f} s")
             elif research:  # the research option's credit
-                click.echo(f"  {sid}: {r.message}")
+                click.echo(f"  {sid}: {run_message(r, shown)}")
             elif r.closed:  # why no seal time, in the workbook's units
                 click.echo(f"  {sid}: {no_seal_statement(r, a)}")
             else:

@@ -30,9 +30,10 @@ from bopreport.outcome import (
     Verdict,
 )
 from bopreport.parameters import Limit, Parameters
-from bopreport.simulation.diagnostics import pressure_text
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING
+from bopreport.text.outcome import message as run_message
+from bopreport.text.outcome import pressure_text
 
 # The closing scenarios, in order: each is checked against the limits.
 
@@ -147,7 +148,7 @@ def time_checks(
                 stack_type=p.stack_type,
                 preventer=p.preventer,
                 bore_size=p.bore_size,
-                why_not=r.message,
+                why_not=run_message(r),
             )
     return checks
 
@@ -194,11 +195,11 @@ def _simulated_shear(r: Result | None) -> tuple[str, str]:
         return "", ""
     c = r.shear_credit
     if c is None:  # never reached severing: the run's own message says why
-        return "not_sheared", r.message
+        return "not_sheared", run_message(r)
     if c.dynamic_credit:
-        return "credited_dynamic", r.message
+        return "credited_dynamic", run_message(r)
     if not c.credited:
-        return "not_credited", r.message
+        return "not_credited", run_message(r)
     speed = (
         f", steadily up to {c.quasi_static_speed * 1e3:.3g} mm/s"
         if c.quasi_static_speed is not None

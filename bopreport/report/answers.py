@@ -19,8 +19,10 @@ from bopreport.report.format import (
     fmt_p,
     fmt_pressure,
     fmt_time,
+    prefs,
     report_prefs,
 )
+from bopreport.text.outcome import message as run_message
 
 if TYPE_CHECKING:
     from bopreport.inputs import LoadedWorkbook
@@ -107,9 +109,9 @@ def stall_statement(result: Result, params: Parameters, a: ScenarioAnswer | None
     # only a ram that came to rest has a force balance to state; a slow ram that ran out
     # of time keeps the solver's own words (simulation.diagnostics)
     if result.termination != "stalled" or not qs or x is None or not len(x):
-        return result.message
+        return run_message(result, prefs())
     if "available_force" not in qs:
-        return result.message
+        return run_message(result, prefs())
     stroke = params.cylinder.stroke
     n = params.cylinder.operator_count
     each = f" per operator ({n} operators)" if n > 1 else ""
@@ -171,7 +173,7 @@ def no_seal_statement(result: Result, a: ScenarioAnswer | None) -> str:
     """Why a ram that closed has no seal time, in the user's units."""
     p = result.series.get("p_close_chamber")
     if result.seal_pressure is None or p is None or not len(p):
-        return result.message
+        return run_message(result, prefs())
     text = f"closed in {fmt_time(result.closing_time or 0.0)}; no seal time: "
     if a is not None and a.bank_at_end is not None and a.droop:
         text += f"the bank fell to {fmt_p(a.bank_at_end)} by the end of stroke and "

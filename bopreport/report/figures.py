@@ -12,6 +12,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from bopreport.report.format import prefs
+from bopreport.text.outcome import message as run_message
+
 if TYPE_CHECKING:
     from bopreport.outcome.stack import SequenceResult
     from bopreport.simulation.results import Result
@@ -28,7 +31,7 @@ def stall_text(result: Result) -> str | None:
     """Why the ram did not close, or None when it did."""
     if result.closed:
         return None
-    return result.message or "the ram did not close"
+    return run_message(result, prefs())
 
 
 def outcome_word(result: Result) -> str:

@@ -28,6 +28,7 @@ from bopreport.report.format import (
     scenario_short,
     scenario_title,
 )
+from bopreport.text.outcome import message as run_message
 from bopreport.text.warnings import run_text
 
 if TYPE_CHECKING:
@@ -77,14 +78,14 @@ class Facts:
 
 def result_facts(result: Result) -> Facts:
     """What the report prints of one simulation, in the contract's names and units."""
-    d = result.to_dict(warnings=())  # docs/contract.md section 3 (its numbers only)
+    d = result.to_dict(message="", warnings=())  # docs/contract.md section 3 (its numbers only)
     return Facts(
         closed=bool(result.closed),
         sealed=result.seal_time is not None,
         stalled=bool(result.stalled),
         closing_time=result.closing_time,
         seal_time=result.seal_time,
-        message=result.message,
+        message=run_message(result, prefs()),
         close_volume=result.close_volume,
         peak_close_pressure=d["peak_close_pressure_pa"],
         min_supply_pressure=d["min_supply_pressure_pa"],

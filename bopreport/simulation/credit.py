@@ -34,7 +34,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from bopreport.parameters import Parameters
-from bopreport.simulation.diagnostics import pressure_text
+from bopreport.simulation.findings import Finding
 from bopreport.simulation.model import Model
 from bopreport.simulation.requirement import chamber_pressures, quasi_static_requirement
 from bopreport.simulation.results import Event, ShearCredit
@@ -123,26 +123,16 @@ def assess(
     )
 
 
-def message(c: ShearCredit) -> str:
-    """What a run whose shear the quasi-static pressure does not hold says about itself."""
-    if c.surge > 0.0:
-        how = f"sheared only by a transient surge of {pressure_text(c.surge)} above the"
-    else:
-        how = "sheared only by the momentum of the moving ram and fluid, not by the"
-    sim = f"closed in {c.dynamic_closing_time:.2f} s"
-    if c.dynamic_seal_time is not None:
-        sim += f", sealed at {c.dynamic_seal_time:.2f} s"
-    verdict = (
-        "credited only because Solver.credit_dynamic_shear = yes" if c.credited else "not credited"
-    )
-    why = (
-        f"{how} quasi-static chamber pressure; {verdict}: during the shear the supply "
-        f"({pressure_text(c.supply_pressure)} at the regulator) holds "
-        f"{pressure_text(c.chamber_available)} at the close chamber, the peak shear force "
-        f"with friction, well and back pressure needs {pressure_text(c.chamber_needed)} "
-        f"there, short by {pressure_text(c.shortfall)}; shearing without the surge needs "
-        f"{pressure_text(c.required_regulator_pressure)} at the regulator"
-    )
-    if c.credited:
-        return f"{sim} (research option): {why}"
-    return f"{why}. The simulation, carried through by the surge, {sim}"
+def finding(c: ShearCredit) -> Finding:
+    """What a run whose shear the quasi-static pressure does not hold says about itself,
+    as a typed record (text.outcome "shear_surge" words it)."""
+    values = {
+        "surge": c.surge,
+        "credited": 1.0 if c.credited else 0.0,
+        "supply": c.supply_pressure,
+        "available": c.chamber_available,
+        "needed": c.chamber_needed,
+        "shortfall": c.shortfall,
+        "required": c.required_regulator_pressure,
+    }
+    return Finding("shear_surge", t0=c.dynamic_closing_time, t1=c.dynamic_seal_time, values=values)

@@ -1,10 +1,11 @@
-"""What a finished run says about itself: its message, its warnings, its static balance.
+"""What a finished run says about itself: its outcome, its warnings, its static balance.
 
 Pure functions of the :class:`~bopreport.simulation.model.Model` and the sampled
-series: the stall diagnosis and result message (with the quasi-static balance of
-:mod:`bopreport.simulation.requirement`, the one thesis eq. 48/49), the close-volume
-conservation check, cavitation warnings, and the inputs that left the validity range
-of a correlation (each range taken from the correlation's record).
+series: the run's outcome as a typed record (text.outcome words it), with the
+quasi-static balance of :mod:`bopreport.simulation.requirement` (the one thesis eq.
+48/49), the close-volume conservation check, cavitation warnings, and the inputs that
+left the validity range of a correlation (each range taken from the correlation's
+record).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bopreport.constants import P_ATM, PSI
+from bopreport.constants import P_ATM
 from bopreport.hydraulics.aeration import CAVITATION_PRESSURE, compliance_integral
 from bopreport.hydraulics.drag import HAIDER_LEVENSPIEL, drag_reynolds
 from bopreport.hydraulics.friction import COLEBROOK, LAMINAR_RE
@@ -47,11 +48,6 @@ class RunEnd:
     static_at_set_point: float | None = None  # close chamber, at the set point [Pa]
 
 
-def pressure_text(pa: float) -> str:
-    """``10.34 MPa (1,500 psi)``: the simulation's messages give psi beside MPa."""
-    return f"{pa / 1e6:.2f} MPa ({pa / PSI:,.0f} psi)"
-
-
 # ------------------------------------------------------------------ quasi-statics
 def quasi_static(m: Model, V_src: float) -> dict[str, float]:
     """Static force balance with no flow at the bank state V_src (thesis eq. 48/49).
@@ -78,105 +74,59 @@ def quasi_static(m: Model, V_src: float) -> dict[str, float]:
     return qs
 
 
-# ------------------------------------------------------------------ messages
-def message(m: Model, end: RunEnd, qs: dict[str, float]) -> str:
-    """One sentence on the outcome: the times, or why the ram did not get there."""
+# ------------------------------------------------------------------ the outcome
+def outcome(m: Model, end: RunEnd, qs: dict[str, float]) -> Finding:
+    """How the run ended, as a typed record (text.outcome says it in words): the times,
+    or why the ram did not get there, with the numbers in SI."""
     if end.closing_time is not None:
-        return _done_message(m, end)
-    return _stall_message(m, end, qs)
+        return _done(m, end)
+    return _stall(m, end, qs)
 
 
-def _done_message(m: Model, end: RunEnd) -> str:
-    verb = "closed" if m.closing else "opened"
-    text = f"{verb} in {end.closing_time:.2f} s"
-    if m.closing:
-        if end.seal_time is not None:
-            text += (
-                f", sealed at {end.seal_time:.2f} s (close-chamber pressure "
-                f"{pressure_text(end.seal_pressure)})"
-            )
-        else:
-            text += "; " + _no_seal(end)
-    return text
-
-
-def _no_seal(end: RunEnd) -> str:
-    """Why a closed ram has no seal time, in words with the numbers."""
-    p_now = float(end.y_final[2])
-    need = end.seal_pressure or 0.0
-    text = (
-        f"no seal time: the close-chamber pressure reached only {pressure_text(p_now)}; sealing "
-        f"needs {pressure_text(need)} at the chamber"
-    )
+def _done(m: Model, end: RunEnd) -> Finding:
+    if not m.closing:
+        return Finding("run_opened", t0=end.closing_time)
+    if end.seal_time is not None:
+        values = {"seal_pressure": end.seal_pressure or 0.0}
+        return Finding("run_sealed", t0=end.closing_time, t1=end.seal_time, values=values)
+    values = {"reached": float(end.y_final[2]), "needed": end.seal_pressure or 0.0}
     if end.bank_at_close is not None:
-        text = (
-            f"no seal time: the bank fell to {pressure_text(end.bank_at_close)} by the end of "
-            f"stroke and the close-chamber pressure reached only {pressure_text(p_now)}; sealing "
-            f"needs {pressure_text(need)} at the chamber: the bank cannot hold the seal pressure"
-        )
-    if end.static_at_set_point is not None and need > end.static_at_set_point:
-        text += (
-            f" (the supply holds at most {pressure_text(end.static_at_set_point)} there, at its "
-            "set point)"
-        )
-    return text
+        values["bank_at_close"] = end.bank_at_close
+    if end.static_at_set_point is not None:
+        values["static_at_set_point"] = end.static_at_set_point
+    return Finding("run_no_seal", t0=end.closing_time, values=values)
 
 
-def _mpa(p: float) -> str:
-    """[Pa] as MPa to 3 places, never '-0.000' (a bank run dry reads a hair below 0)."""
-    return f"{round(p / 1e6, 3) + 0.0:.3f}"
-
-
-def _stall_message(m: Model, end: RunEnd, qs: dict[str, float]) -> str:
-    S = m.S
+def _stall(m: Model, end: RunEnd, qs: dict[str, float]) -> Finding:
     x_end = float(end.y_final[0])
     v_end = float(end.y_final[1])
-    p_src = qs["regulator_pressure"]
-    verb = "closed" if m.closing else "opened"
-    travel = x_end if m.closing else S - x_end
-    where = f"at {max(travel, 0.0) * 1e3:.1f} mm of {S * 1e3:.0f} mm"
-    Y = qs["available_force"]
-    other = qs["resisting_force"]
-    # forces are per operator: with N > 1 each ram must exert them
-    each = f" per operator ({m.N} operators)" if m.N > 1 else ""
+    travel = x_end if m.closing else m.S - x_end
+    where = "close" if m.closing else "open"
+    values = {
+        "travel": max(travel, 0.0),
+        "stroke": m.S,
+        "available": qs["available_force"],
+        "resisting": qs["resisting_force"],
+        "supply": qs["regulator_pressure"],
+        "operators": float(m.N),
+    }
     if m.shear is not None and x_end > m.shear.x_contact and m.shear.max_ahead(x_end) > 0:
-        X = m.shear.peak + other
-        p_min = qs["required_regulator_pressure_shear"]
-        return (
-            f"cannot shear: needs {X / 1e3:.1f} kN{each} "
-            f"(peak shear {m.shear.peak / 1e3:.1f} kN"
-            f" plus {other / 1e3:.1f} kN friction, well and back-pressure), can give "
-            f"{Y / 1e3:.1f} kN at the regulator pressure {p_src / 1e6:.2f} MPa; the ram "
-            f"stopped {where}; shearing needs at least {p_min / 1e6:.2f} MPa at the "
-            "regulator"
-        )
+        values["peak_shear"] = m.shear.peak
+        values["required"] = qs["required_regulator_pressure_shear"]
+        return Finding("run_cannot_shear", where=where, values=values)
     p_req = qs["required_regulator_pressure"]
-    action = "close" if m.closing else "open"
-    if end.stalled_at is not None or p_req > p_src:
-        text = (
-            f"does not {action}: the ram stopped {where}. Moving it needs "
-            f"{other / 1e3:.1f} kN{each} against break-away friction, well pressure and "
-            f"back-pressure, {_mpa(p_req)} MPa at the regulator (quasi-static, thesis "
-            f"eq. 48); the supply gives {_mpa(p_src)} MPa, short by "
-            f"{_mpa(p_req - p_src)} MPa ({(other - Y) / 1e3:.1f} kN)"
-        )
+    if end.stalled_at is not None or p_req > values["supply"]:
+        values["required"] = p_req
         if m.bank is not None:
             drawn = float(end.y_final[m.iVs])
             p_bank = m.bank.pressure(drawn)[0]
             if p_bank - m.reg_drop < p_req:  # the bank, not the set point, stopped it
-                usable = m.bank.V0 - m.bank.V1  # the liquid it holds above its precharge
-                how = (
-                    f"it has delivered all {usable * 1e3:.1f} L it holds above its precharge"
-                    if drawn >= usable
-                    else f"after delivering {drawn * 1e3:.1f} L"
-                )
-                text += f"; the bank has run down to {_mpa(p_bank)} MPa: {how}"
-        return text
-    return (
-        f"not {verb} within {end.horizon:.0f} s: the ram reached {where}, moving at "
-        f"{abs(v_end) * 1e3:.2f} mm/s; the static force suffices "
-        f"({Y / 1e3:.1f} kN against {other / 1e3:.1f} kN) but the travel is too slow"
-    )
+                values["bank"] = p_bank
+                values["drawn"] = drawn
+                values["usable"] = m.bank.V0 - m.bank.V1  # liquid above its precharge
+        return Finding("run_does_not_move", where=where, values=values)
+    values["speed"] = abs(v_end)
+    return Finding("run_too_slow", where=where, t1=end.horizon, values=values)
 
 
 # ------------------------------------------------------------------ checks

@@ -28,6 +28,14 @@ FindingCode = Literal[
     "lugre_deflection",
     "seal_assumed",
     "operator_peak",
+    # how a run ended (simulation.diagnostics.outcome, simulation.credit.finding)
+    "run_sealed",
+    "run_opened",
+    "run_no_seal",
+    "run_cannot_shear",
+    "run_does_not_move",
+    "run_too_slow",
+    "shear_surge",
 ]
 
 

@@ -150,7 +150,9 @@ class Result:
     stalled: bool
     closing_time: float | None  # [s]
     seal_time: float | None  # [s]
-    message: str
+    # how the run ended (closed and sealed, or why not), typed; text.outcome words it
+    # (results.json "message", the report, the terminal)
+    outcome: Finding
     t: np.ndarray  # [s]
     series: dict[str, np.ndarray]
     units: dict[str, str]
@@ -193,10 +195,10 @@ class Result:
         header = ["t [s]"] + [f"{n} [{self.units.get(n, '')}]" for n in names]
         return header, zip(self.t, *(self.series[n] for n in names), strict=True)
 
-    def to_dict(self, *, warnings: Sequence[str]) -> dict[str, Any]:
+    def to_dict(self, *, message: str, warnings: Sequence[str]) -> dict[str, Any]:
         """The scenario fields of results.json (docs/contract.md section 3), with the
-        run's findings in words (``warnings``, made by the text package: the simulation
-        makes no sentences of its findings)."""
+        run's outcome and findings in words (``message``, ``warnings``, made by the text
+        package: the simulation makes no sentences)."""
         return {
             "id": self.scenario,
             "drill_pipe": self.drill_pipe,
@@ -209,7 +211,7 @@ class Result:
             "peak_close_pressure_pa": _finite(self.peaks.get("peak_close_pressure")),
             "min_supply_pressure_pa": _finite(self.min_supply_pressure),
             "seal_pressure_pa": self.seal_pressure,
-            "message": self.message,
+            "message": message,
             "events": [{"name": e.name, "time_s": e.time} for e in self.events],
             "solver": {
                 "method": self.solver.get("method"),

@@ -702,10 +702,10 @@ class _Run:
             None if bank is None or i_reach is None else float(bank[i_reach]),
             None if self.seal is None else self.seal.static_at_set_point,
         )
-        text = diagnostics.message(m, end, qs)
+        outcome = diagnostics.outcome(m, end, qs)
         shear, closing_time, seal_time = self._credited()
         if shear is not None and not shear.quasi_static:
-            text = credit.message(shear)
+            outcome = credit.finding(shear)
             if closing_time is None:
                 close_volume = None
         closed = closing_time is not None
@@ -717,7 +717,7 @@ class _Run:
             stalled=not closed,
             closing_time=closing_time,
             seal_time=seal_time,
-            message=text,
+            outcome=outcome,
             t=t,
             series=series,
             units=dict(names),

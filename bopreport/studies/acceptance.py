@@ -22,6 +22,7 @@ from bopreport.simulation.scenarios import SCENARIO_1
 from bopreport.simulation.solver import simulate
 from bopreport.studies.paths import replace_path
 from bopreport.studies.regulator import with_regulator
+from bopreport.text.outcome import message as run_message
 
 SCENARIO = SCENARIO_1
 # trace channel -> (simulated series, SI unit)
@@ -107,7 +108,7 @@ def comparison(
         measured_close_volume=run.close_volume,
         predicted_close_volume=result.close_volume if result else None,
         termination=result.termination if result else "failed",
-        message=result.message if result else why,
+        message=run_message(result) if result else why,
         note=run.note,
         overlays=overlays(result, run.trace) if result else (),
     )

@@ -19,6 +19,7 @@ from bopreport.text.numbers import (
     Display,
     in_unit,
 )
+from bopreport.text.outcome import OUTCOMES
 
 Formatter = Callable[[Finding, "Display | None"], str]
 
@@ -237,6 +238,7 @@ SENTENCES: dict[str, Formatter] = {
     "lugre_deflection": _lugre,
     "seal_assumed": _seal_assumed,
     "operator_peak": _operator_peak,
+    **OUTCOMES,  # how a run ended (text.outcome)
 }
 
 

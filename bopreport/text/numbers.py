@@ -30,6 +30,9 @@ class Display(Protocol):
     @property
     def volume(self) -> str: ...
 
+    @property
+    def force(self) -> str: ...
+
 
 def fmt_sig(value: float, sig: int = 3) -> str:
     """``value`` to ``sig`` significant figures, without an exponent for 1e-4 <= |v| < 1e7.
