@@ -19,10 +19,10 @@ from bopreport import __version__, report
 from bopreport.compliance.accumulator import accumulator_checks
 from bopreport.compliance.answers import scenario_answer
 from bopreport.compliance.checks import (
-    final_verdict,
     overall_verdict,
     shear_check,
     time_checks,
+    verdict_parts,
 )
 from bopreport.compliance.limits import (
     confirmation_issues,
@@ -64,7 +64,7 @@ from bopreport.results_json import (
     stack_sections,
 )
 from bopreport.simulation.experiment import Stack, run_experiment, scenario_experiment
-from bopreport.simulation.findings import Notice
+from bopreport.simulation.findings import Notice, Reason
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, SCENARIO_2, SCENARIOS
 from bopreport.simulation.solver import simulate, simulate_times
@@ -74,6 +74,7 @@ from bopreport.studies.paths import replace_path
 from bopreport.studies.regulator import pressure_margin, regulator_study
 from bopreport.studies.sequences import run_sequences
 from bopreport.studies.uncertainty import quantile_verdict, uncertainty_study
+from bopreport.text.findings import reason_text
 from bopreport.text.warnings import scenario_notices, si_text
 from bopreport.workbook.calibrated import calibrated_workbook
 from bopreport.workbook.schema import MAX_BUILD_TIME
@@ -254,7 +255,7 @@ def build(
     shear = shear_check(params, results.get(SCENARIO_2))
     accumulator = accumulator_checks(params, results, shear)
     sizing = stack_sizing(params, results, shear)
-    verdict, reason = final_verdict(checks, accumulator, params.supply.gas_model, results, sizing)
+    verdict, reason = verdict_parts(checks, accumulator, params.supply.gas_model, results, sizing)
     answers = closing_answers(params, results, margins, strictest)
     operator = operator_pressure_check(params, results)
     spread = run_uncertainty(params, applicable, t_end, results, executor, samples, progress)
@@ -294,7 +295,8 @@ def build(
         shear=shear,
         accumulator=accumulator,
         verdict=verdict,
-        verdict_reason=reason,
+        verdict_reason=reason_text(reason),
+        verdict_parts=reason,
         tool_version=__version__,
         warnings=tuple(si_text(n) for n in notices),
         notices=notices,
@@ -392,8 +394,8 @@ def run_stack_sequences(
 
 
 def sequence_verdict(
-    verdict: tuple[Verdict, str], sequences: Sequence[SequenceResult]
-) -> tuple[Verdict, str]:
+    verdict: tuple[Verdict, Reason], sequences: Sequence[SequenceResult]
+) -> tuple[Verdict, Reason]:
     """FAIL when a sequence has a step that did not reach its end (a bank that ran
     down included); a sequence not run leaves the verdict as it is (its warning says
     why)."""
@@ -403,24 +405,24 @@ def sequence_verdict(
             return verdict
         ran = sum(s.outcome == "PASS" for s in sequences)
         skipped = len(sequences) - ran
-        parts = [verdict[1]]
+        parts: Reason = verdict[1]
         if ran:
-            parts.append(
-                f"every step of the {ran} sequence{'s' * (ran != 1)} run reached its end "
-                "(no limit names a sequence)"
+            parts += (
+                f"; every step of the {ran} sequence{'s' * (ran != 1)} run reached its end "
+                "(no limit names a sequence)",
             )
         if skipped:
-            parts.append(f"{skipped} sequence{'s' * (skipped != 1)} not run (the warnings say why)")
-        return "PASS", "; ".join(parts)
+            parts += (f"; {skipped} sequence{'s' * (skipped != 1)} not run (the warnings say why)",)
+        return "PASS", parts
     words = "; ".join(f"sequence '{s.id}': {s.message}" for s in failed)
     if verdict[0] == "FAIL":
-        return "FAIL", f"{verdict[1]}; {words}"
-    return "FAIL", words
+        return "FAIL", (*verdict[1], f"; {words}")
+    return "FAIL", (words,)
 
 
 def function_verdict(
-    verdict: tuple[Verdict, str], functions: Sequence[FunctionRow]
-) -> tuple[Verdict, str]:
+    verdict: tuple[Verdict, Reason], functions: Sequence[FunctionRow]
+) -> tuple[Verdict, Reason]:
     """FAIL when a function's check fails (a choke or kill valve slower than the fastest
     ram); a check not applied leaves the verdict as it is (its message says why)."""
     failed = [(f, c) for f in functions for c in f.checks if c.passed is False]
@@ -428,8 +430,8 @@ def function_verdict(
         return verdict
     words = "; ".join(f"function '{f.id}': {c.name}: {c.message}" for f, c in failed)
     if verdict[0] == "FAIL":
-        return "FAIL", f"{verdict[1]}; {words}"
-    return "FAIL", words
+        return "FAIL", (*verdict[1], f"; {words}")
+    return "FAIL", (words,)
 
 
 def function_warnings(functions: Sequence[FunctionRow]) -> tuple[str, ...]:

@@ -168,3 +168,106 @@ def test_compliance_findings_in_si_and_in_the_users_unit() -> None:
         values={"peak": 12.5e6, "ambient": 0.0, "rated": 10e6},
     )
     assert sentence(rated).endswith("above the rated operator pressure 1,450 psi")  # 10 MPa
+
+
+# ------------------------------------------------------- a run's outcome, the bank check
+# SI texts: results.json's scenarios[].message and accumulator_checks[].message as the
+# simulation and compliance.accumulator wrote them before they were typed (the golden
+# examples hold them byte for byte); user-unit figures derived from the unit definitions.
+
+PSI_PA = 6894.757293168361
+SI = prefs_from_units({"pressure": "bar", "length": "mm", "volume": "L"})
+
+
+def test_a_sealed_run_in_si_and_in_the_users_units() -> None:
+    f = Finding("run_sealed", t0=7.184, t1=7.512, values={"seal_pressure": 1500 * PSI_PA})
+    assert sentence(f) == (
+        "closed in 7.18 s, sealed at 7.51 s (close-chamber pressure 10.34 MPa (1,500 psi))"
+    )
+    assert sentence(f, FIELD).endswith("(close-chamber pressure 1500 psi)")
+    assert sentence(f, SI).endswith("(close-chamber pressure 103.4 bar)")  # 10.342 MPa
+
+
+def test_a_stall_in_the_users_units_names_travel_force_and_pressure() -> None:
+    f = Finding(
+        "run_does_not_move",
+        where="close",
+        values={
+            "travel": 0.0254,  # 1 in
+            "stroke": 0.1778,  # 7 in
+            "available": 4448.2216152605,  # 1,000 lbf
+            "resisting": 8896.443230521,  # 2,000 lbf
+            "supply": 1000 * PSI_PA,
+            "required": 2000 * PSI_PA,
+            "operators": 1.0,
+        },
+    )
+    assert sentence(f) == (
+        "does not close: the ram stopped at 25.4 mm of 178 mm. Moving it needs 8.9 kN against "
+        "break-away friction, well pressure and back-pressure, 13.790 MPa at the regulator "
+        "(quasi-static, thesis eq. 48); the supply gives 6.895 MPa, short by 6.895 MPa (4.4 kN)"
+    )
+    field = sentence(f, prefs_from_units({"pressure": "psi", "length": "in", "force": "lbf"}))
+    assert "stopped at 1.00 in of 7.00 in" in field
+    assert "needs 2000 lbf" in field and "(1000 lbf)" in field
+    assert "2000 psi at the regulator" in field and "short by 1000 psi" in field
+    assert "MPa" not in field and "kN" not in field and "mm" not in field
+
+
+def test_a_surge_only_shear_says_its_pressures_in_the_users_unit() -> None:
+    values = {
+        "surge": 500 * PSI_PA,
+        "credited": 0.0,
+        "supply": 1500 * PSI_PA,
+        "available": 1400 * PSI_PA,
+        "needed": 1600 * PSI_PA,
+        "shortfall": 200 * PSI_PA,
+        "required": 1700 * PSI_PA,
+    }
+    f = Finding("shear_surge", t0=10.0, t1=10.5, values=values)
+    si = sentence(f)
+    assert "transient surge of 3.45 MPa (500 psi)" in si and "not credited" in si
+    field = sentence(f, FIELD)
+    # 4 significant figures in the user's unit
+    for psi in ("500.0", "1500", "1400", "1600", "200.0", "1700"):
+        assert f"{psi} psi" in field
+    assert "MPa" not in field and field.endswith("closed in 10.00 s, sealed at 10.50 s")
+
+
+def test_the_bank_check_in_si_and_in_gallons() -> None:
+    values = {
+        "required": 3 * 3.785411784e-3,  # 3 gal
+        "usable": 5 * 3.785411784e-3,
+        "stored": 20 * 3.785411784e-3,
+        "required_pressure": 1200 * PSI_PA,
+        "after": 1350 * PSI_PA,
+        "passed": 1.0,
+    }
+    f = Finding("accumulator_check", where="isothermal", values=values)
+    assert sentence(f) == (
+        "isothermal: 1350 psi left after 11.36 L, at or above the required 1200 psi "
+        "(usable 18.93 L)"
+    )
+    assert sentence(f, FIELD) == (
+        "isothermal: 1350 psi left after 3.000 gal, at or above the required 1200 psi "
+        "(usable 5.000 gal)"
+    )
+    empties = Finding("accumulator_check", where="isothermal", values={**values, "passed": 0.0})
+    empties = Finding(
+        "accumulator_check",
+        where="isothermal",
+        values={k: v for k, v in empties.values.items() if k != "after"},
+    )
+    assert sentence(empties, SI) == (
+        "the bank empties: it stores 75.71 L of control fluid (liquid) at charge, the "
+        "function needs 11.36 L"
+    )
+
+
+def test_a_verdict_reason_says_its_records_in_the_readers_units() -> None:
+    from bopreport.text.findings import reason_text
+
+    f = Finding("run_sealed", t0=1.0, t1=2.0, values={"seal_pressure": 1500 * PSI_PA})
+    parts = ("FAIL: the response times pass, but the ", f)
+    assert reason_text(parts) == "FAIL: the response times pass, but the " + sentence(f)
+    assert reason_text(parts, FIELD).endswith("(close-chamber pressure 1500 psi)")

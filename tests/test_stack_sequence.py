@@ -30,6 +30,7 @@ from bopreport.simulation.model import Model
 from bopreport.simulation.solver import simulate
 from bopreport.simulation.state import BankState, State
 from bopreport.studies.sequences import run_sequence
+from bopreport.text.findings import reason_text
 from bopreport.units import quantity_text
 from bopreport.workbook.validate import load_parameters
 from tests.conftest import make_edited
@@ -334,8 +335,8 @@ def test_a_bank_that_runs_down_is_a_fail_naming_the_step_and_pressures(tmp_path)
     assert "step '2' (csr)" in seq.message and two.message in seq.message
     assert doc["sequences"][0]["outcome"] == "FAIL"
     # the build's verdict says so
-    verdict, reason = pipeline.sequence_verdict(("PASS", "all checks pass"), (seq,))
-    assert verdict == "FAIL" and "sequence 'eds'" in reason
+    verdict, parts = pipeline.sequence_verdict(("PASS", ("all checks pass",)), (seq,))
+    assert verdict == "FAIL" and "sequence 'eds'" in reason_text(parts)
 
 
 # ------------------------------------------------------------------ what is not built

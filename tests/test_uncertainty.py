@@ -327,6 +327,7 @@ def test_quantile_verdict_is_never_more_optimistic_than_the_deterministic_one():
     from bopreport.outcome import ScenarioSpread, Spread, UncertaintyResult
     from bopreport.parameters import Limit
     from bopreport.studies.uncertainty import quantile_verdict
+    from bopreport.text.findings import reason_text
 
     limit = Limit("test", "1", "", "any", "any", 0.0, math.inf, "response_time", 10.0)
 
@@ -338,9 +339,10 @@ def test_quantile_verdict_is_never_more_optimistic_than_the_deterministic_one():
         s = ScenarioSpread("scenario_1", 5.0, empty, empty, 0, 0, 1, (q,), (), (), tuple(checks), q)
         return UncertaintyResult(1, 1, "", 0.95, "quantile", (), (s,), 1, 0.0, "")
 
-    assert quantile_verdict(("PASS", "ok"), spread(12.0), [], "isothermal")[0] == "FAIL"
-    assert quantile_verdict(("PASS", "ok"), spread(8.0), [], "isothermal")[0] == "PASS"
-    verdict, reason = quantile_verdict(("FAIL", "det fails"), spread(8.0), [], "isothermal")
+    assert quantile_verdict(("PASS", ("ok",)), spread(12.0), [], "isothermal")[0] == "FAIL"
+    assert quantile_verdict(("PASS", ("ok",)), spread(8.0), [], "isothermal")[0] == "PASS"
+    verdict, parts = quantile_verdict(("FAIL", ("det fails",)), spread(8.0), [], "isothermal")
+    reason = reason_text(parts)
     assert verdict == "FAIL" and "det fails" in reason and "quantile" in reason
 
 

@@ -54,6 +54,7 @@ from bopreport.parameters import Parameters
 from bopreport.simulation.requirement import seal_criterion, static_balance
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, OPENING
+from bopreport.text.findings import sentence
 
 # 200 psi above precharge after the functions, pumps off: the rule of the former 30 CFR
 # 250.735(a), whose sentence was removed in May 2019 (84 FR 21981; the current text defers
@@ -181,22 +182,8 @@ def check_accumulator(
     p_req = max(minimum_operating_pressure, bank.precharge_pressure + precharge_margin, p_fn)
     usable = usable_volume(bank, p_req)
     p_after = pressure_after_delivery(bank, required)
-    if p_after is None:
-        passed = False
-        message = (
-            f"the bank empties: it stores {bank.stored_volume * 1e3:.4g} L of control "
-            "fluid (liquid) at charge, "
-            f"the function needs {required * 1e3:.4g} L"
-        )
-    else:
-        passed = p_after >= p_req
-        word = "at or above" if passed else "below"
-        why = f", {fn_basis}" if fn_basis and p_fn >= p_req else ""
-        message = (
-            f"{bank.gas_model}: {p_after / PSI:.0f} psi left after {required * 1e3:.4g} L, "
-            f"{word} the required {p_req / PSI:.0f} psi{why} (usable {usable * 1e3:.4g} L)"
-        )
-    return AccumulatorCheck(
+    passed = p_after is not None and p_after >= p_req
+    check = AccumulatorCheck(
         gas_model=bank.gas_model,
         required_volume=required,
         usable_volume=usable,
@@ -207,10 +194,11 @@ def check_accumulator(
         precharge_margin=precharge_margin,
         charge_pressure=bank.charge_pressure,
         passed=passed,
-        message=message,
         function_pressure=p_fn,
         function_basis=fn_basis,
     )
+    # results.json's words, from the formatter the report uses in the reader's units
+    return dataclasses.replace(check, message=sentence(check.finding()))
 
 
 def function_requirement(params: Parameters, shear: ShearCheck | None = None) -> tuple[float, str]:

@@ -30,8 +30,10 @@ from bopreport.outcome import (
     Verdict,
 )
 from bopreport.parameters import Limit, Parameters
+from bopreport.simulation.findings import Reason
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING
+from bopreport.text.findings import reason_text
 from bopreport.text.outcome import message as run_message
 from bopreport.text.outcome import pressure_text
 
@@ -260,6 +262,18 @@ def final_verdict(
     results: Mapping[str, Result] | None = None,
     sizing: AccumulatorSizing | None = None,
 ) -> tuple[Verdict, str]:
+    """:func:`verdict_parts` with its reason in results.json's words."""
+    verdict, parts = verdict_parts(checks, accumulator, gas_model, results, sizing)
+    return verdict, reason_text(parts)
+
+
+def verdict_parts(
+    checks: Sequence[Check],
+    accumulator: Sequence[AccumulatorCheck],
+    gas_model: str,
+    results: Mapping[str, Result] | None = None,
+    sizing: AccumulatorSizing | None = None,
+) -> tuple[Verdict, Reason]:
     """PASS/FAIL and its reason: every response-time check, the bank check, the sizing.
 
     The bank must also deliver the function's volume (close-open-close) under the
@@ -273,17 +287,18 @@ def final_verdict(
     if note:
         reason = f"{reason}; {note}"
     bank = next((a for a in accumulator if a.gas_model == gas_model), None)
-    failures = []
+    failures: list[Reason] = []
     if bank is not None and not bank.passed:
-        failures.append(
-            f"accumulator check ({bank.gas_model} gas, the workbook's gas_model): {bank.message}"
-        )
+        head = f"accumulator check ({bank.gas_model} gas, the workbook's gas_model): "
+        failures.append((head, bank.finding()))
     sized = _sizing_failure(sizing)
     if sized:
-        failures.append(sized)
+        failures.append((sized,))
     if not failures:
-        return verdict, reason
-    why = "; and the ".join(failures)
+        return verdict, (reason,)
+    why: Reason = failures[0]
+    for more in failures[1:]:
+        why += ("; and the ", *more)
     if verdict == "PASS":
-        return "FAIL", f"FAIL: the response times pass, but the {why}"
-    return "FAIL", f"{reason}; and the {why}"
+        return "FAIL", ("FAIL: the response times pass, but the ", *why)
+    return "FAIL", (f"{reason}; and the ", *why)

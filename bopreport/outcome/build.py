@@ -24,7 +24,7 @@ from bopreport.outcome.studies import UncertaintyResult
 if TYPE_CHECKING:  # imported for types only, to keep this module light
     from bopreport.inputs import LoadedWorkbook
     from bopreport.parameters import Limit, Parameters
-    from bopreport.simulation.findings import Notice
+    from bopreport.simulation.findings import Notice, Reason
     from bopreport.simulation.results import Result
 
 
@@ -42,12 +42,15 @@ class BuildResult:
     shear: ShearCheck | None
     accumulator: tuple[AccumulatorCheck, ...]
     verdict: Verdict
-    verdict_reason: str
+    verdict_reason: str  # in results.json's words (text.findings.reason_text)
     tool_version: str
     # the build's warnings: ``notices`` typed (findings, or a stage's finished sentence),
     # ``warnings`` the same in SI words, as results.json carries them (text.warnings)
     warnings: tuple[str, ...] = ()
     notices: tuple[Notice, ...] = ()
+    # the verdict's reason as composed: words and the typed records in it, which the
+    # report and the terminal say in the reader's units
+    verdict_parts: Reason = ()
     created: str = ""  # ISO date-time of the build
     extra: dict[str, Any] = field(default_factory=dict)
     # the limit set checked and why; the 30 CFR 250.731(a)(4)/(5) quantities;

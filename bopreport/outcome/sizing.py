@@ -7,6 +7,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from bopreport.simulation.findings import Finding
+
 
 @dataclass(frozen=True)
 class AccumulatorCheck:
@@ -40,6 +42,22 @@ class AccumulatorCheck:
             self.precharge_pressure + self.precharge_margin,
             self.function_pressure,
         )
+
+    def finding(self) -> Finding:
+        """The check as a typed record (its words: text.findings "accumulator_check")."""
+        values = {
+            "required": self.required_volume,
+            "usable": self.usable_volume,
+            "stored": self.stored_volume,
+            "required_pressure": self.required_pressure,
+            "passed": 1.0 if self.passed else 0.0,
+        }
+        if self.pressure_after is not None:
+            values["after"] = self.pressure_after
+        # the function's own need is named when it governs the required pressure
+        basis = self.function_basis and self.function_pressure >= self.required_pressure
+        parts = (self.function_basis,) if basis else ()
+        return Finding("accumulator_check", where=self.gas_model, parts=parts, values=values)
 
     @property
     def volume_margin(self) -> float | None:

@@ -16,7 +16,6 @@ from bopreport.report.format import (
     DASH,
     SECONDARY_MARK,
     fmt_limit,
-    fmt_p,
     fmt_percent,
     fmt_pressure,
     fmt_time,
@@ -28,6 +27,7 @@ from bopreport.report.format import (
     scenario_short,
     scenario_title,
 )
+from bopreport.text.findings import reason_text, sentence
 from bopreport.text.outcome import message as run_message
 from bopreport.text.warnings import run_text
 
@@ -322,35 +322,17 @@ def accumulator_row(a: AccumulatorCheck) -> AccumulatorRow:
 
 
 def accumulator_message(a: AccumulatorCheck) -> str:
-    """compliance.accumulator's words for one gas model in the report's units (its
-    results.json message stays as written there)."""
-    if a.pressure_after is None:
-        return (
-            f"the bank empties: it stores {fmt_volume(a.stored_volume)}, the function needs "
-            f"{fmt_volume(a.required_volume)}"
-        )
-    word = "at or above" if a.passed else "below"
-    why = (
-        f", {a.function_basis}"
-        if a.function_basis and a.function_pressure >= a.required_pressure
-        else ""
-    )
-    return (
-        f"{a.gas_model}: {fmt_p(a.pressure_after)} left after {fmt_volume(a.required_volume)}, "
-        f"{word} the required {fmt_p(a.required_pressure)}{why} (usable "
-        f"{fmt_volume(a.usable_volume)})"
-    )
+    """compliance.accumulator's words for one gas model in the report's units (the
+    formatter of its results.json message, text.findings "accumulator_check")."""
+    return sentence(a.finding(), prefs())
 
 
 def verdict_words(build: BuildResult) -> str:
-    """The verdict's reason in the report's units: compliance.checks.final_verdict quotes
-    the failing accumulator check's results.json message (SI volumes, psi), which the
-    report says again in its own units (:func:`accumulator_message`)."""
-    reason = build.verdict_reason
-    for a in build.accumulator:
-        if a.message and a.message in reason:
-            reason = reason.replace(a.message, accumulator_message(a))
-    return reason
+    """The verdict's reason in the report's units: the parts the checks composed, each
+    record said by the formatter that wrote results.json's reason."""
+    if not build.verdict_parts:
+        return build.verdict_reason
+    return reason_text(build.verdict_parts, prefs())
 
 
 def accumulator_absent(build: BuildResult) -> str:

@@ -140,7 +140,8 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
                 + " / "
                 + (DASH if r.bottles_installed is None else str(r.bottles_installed)),
                 status,
-                "" if r.message == f"{r.limited_by}-limited" else celsius(r.message),
+                # a row that sized says which branch governed in its own column
+                "" if r.limited_by else celsius(r.message),
             )
         )
         classes.append({None: "info", True: "pass", False: "fail"}[r.passed])

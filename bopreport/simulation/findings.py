@@ -28,6 +28,7 @@ FindingCode = Literal[
     "lugre_deflection",
     "seal_assumed",
     "operator_peak",
+    "accumulator_check",
     # how a run ended (simulation.diagnostics.outcome, simulation.credit.finding)
     "run_sealed",
     "run_opened",
@@ -74,6 +75,12 @@ class Finding:
         if not isinstance(other, Finding):
             return NotImplemented
         return self._key() == other._key()
+
+
+# A verdict's reason as the stages compose it: words without units, and the typed
+# records whose numbers the text package says in the reader's units (text.findings
+# reason_text), so no layer edits a sentence another wrote
+Reason = tuple["str | Finding", ...]
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from bopreport.compliance.checks import check_time, final_verdict
+from bopreport.compliance.checks import check_time, verdict_parts
 from bopreport.errors import SimulationError, SolverFault
 from bopreport.outcome import (
     AccumulatorCheck,
@@ -43,6 +43,7 @@ from bopreport.outcome import (
 from bopreport.outcome.studies import ALL_CORNERS_MAX_INPUTS, BOUNDED
 from bopreport.parameters import Limit, Parameters, UncertainInput, UncertaintyStudy
 from bopreport.simulation import kernel as compiled
+from bopreport.simulation.findings import Reason
 from bopreport.simulation.results import Result
 from bopreport.simulation.solver import simulate_times
 from bopreport.studies import Count, Progress, quiet
@@ -367,20 +368,19 @@ def uncertainty_study(
 
 
 def quantile_verdict(
-    deterministic: tuple[Verdict, str],
+    deterministic: tuple[Verdict, Reason],
     spread: UncertaintyResult,
     accumulator: Sequence[AccumulatorCheck],
     gas_model: str,
-) -> tuple[Verdict, str]:
+) -> tuple[Verdict, Reason]:
     """Study.verdict_on = quantile: the seal time at the confidence quantile must meet every
     limit, and the workbook values' own checks must pass too (the quantile never makes a
     verdict more optimistic than the deterministic one)."""
     checks = [c for s in spread.scenarios for c in s.quantile_checks]
-    verdict, reason = final_verdict(checks, accumulator, gas_model)
+    verdict, parts = verdict_parts(checks, accumulator, gas_model)
     level = f"{spread.confidence:.0%}"
-    reason = (
-        f"verdict on the {level} quantile of the seal time (Study.verdict_on = quantile): {reason}"
-    )
+    head = f"verdict on the {level} quantile of the seal time (Study.verdict_on = quantile): "
+    reason: Reason = (head, *parts)
     if deterministic[0] != "PASS":
-        return "FAIL", f"{reason}; and at the workbook values: {deterministic[1]}"
+        return "FAIL", (*reason, "; and at the workbook values: ", *deterministic[1])
     return verdict, reason

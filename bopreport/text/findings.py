@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from bopreport.constants import P_ATM, PSI
-from bopreport.simulation.findings import Finding
+from bopreport.simulation.findings import Finding, Reason
 from bopreport.text.numbers import (
     LENGTH_UNITS,
     PRESSURE_UNITS,
@@ -226,6 +226,30 @@ def _operator_peak(f: Finding, d: Display | None) -> str:
     )
 
 
+def _accumulator(f: Finding, d: Display | None) -> str:
+    """The bank check (compliance.accumulator): the pressure left after the function's
+    volume against the required one, or the bank emptying first."""
+    v = f.values
+
+    def vol(m3: float) -> str:
+        return f"{m3 * 1e3:.4g} L" if d is None else in_unit(m3, d.volume, VOLUME_UNITS, 4)
+
+    def pres(pa: float) -> str:
+        return f"{pa / PSI:.0f} psi" if d is None else in_unit(pa, d.pressure, PRESSURE_UNITS, 4)
+
+    if "after" not in v:
+        return (
+            f"the bank empties: it stores {vol(v['stored'])} of control fluid (liquid) at "
+            f"charge, the function needs {vol(v['required'])}"
+        )
+    word = "at or above" if v["passed"] > 0.0 else "below"
+    why = f", {f.parts[0]}" if f.parts else ""
+    return (
+        f"{f.where}: {pres(v['after'])} left after {vol(v['required'])}, {word} the "
+        f"required {pres(v['required_pressure'])}{why} (usable {vol(v['usable'])})"
+    )
+
+
 SENTENCES: dict[str, Formatter] = {
     "volume_check": _volume_check,
     "cavitation": _cavitation,
@@ -238,6 +262,7 @@ SENTENCES: dict[str, Formatter] = {
     "lugre_deflection": _lugre,
     "seal_assumed": _seal_assumed,
     "operator_peak": _operator_peak,
+    "accumulator_check": _accumulator,
     **OUTCOMES,  # how a run ended (text.outcome)
 }
 
@@ -245,3 +270,9 @@ SENTENCES: dict[str, Formatter] = {
 def sentence(f: Finding, display: Display | None = None) -> str:
     """The finding in words: SI (results.json) when ``display`` is None, else in its units."""
     return SENTENCES[f.code](f, display)
+
+
+def reason_text(parts: Reason, display: Display | None = None) -> str:
+    """A verdict's reason in words: SI (results.json ``verdict_reason``) when ``display``
+    is None, else its records in the reader's units."""
+    return "".join(p if isinstance(p, str) else sentence(p, display) for p in parts)
