@@ -216,14 +216,17 @@ def test_the_simulated_function_is_marked_once(surface: Report) -> None:
 
 def test_the_verdict_reason_is_in_the_reports_units(surface: Report) -> None:
     """A failing accumulator check's results.json message (SI litres) is said in the
-    report's gallons in the verdict box (compliance.checks.final_verdict quotes it)."""
+    report's gallons in the verdict box (compliance.checks.verdict_parts puts the check
+    in the reason as a record, not as its SI sentence)."""
     from bopreport.report.sections import verdict_words
 
     bank = surface.build.accumulator[0]
+    head = "FAIL: the response times pass, but the accumulator check: "
     failing = dataclasses.replace(
         surface.build,
         verdict="FAIL",
-        verdict_reason=f"FAIL: the response times pass, but the accumulator check: {bank.message}",
+        verdict_reason=head + bank.message,
+        verdict_parts=(head, bank.finding()),
     )
     assert " L" in bank.message  # results.json keeps its SI litres
     with user_units(report_prefs(surface.build.loaded)):
