@@ -110,9 +110,12 @@ def test_the_trace_is_not_in_results_json(stack):
         for step in entry["steps"]:
             assert not any(k.startswith("trace") for k in step)
     step = stack.eds.steps[0]
+    # every field is in results.json but the figure's trace and the typed finding
+    # (results.json carries its words, "message")
     assert set(step.to_dict()) == {f.name for f in dataclasses.fields(step)} - {
         "trace_t_s",
         "trace_bank_pa",
+        "finding",
     }
 
 

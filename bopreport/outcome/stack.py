@@ -7,6 +7,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from bopreport.simulation.findings import Finding
+
 # PASS: the step reached its end (sealed, opened); FAIL: it did not; NOT RUN: the
 # sequence was refused (a part of it the simulation does not build yet) or the step
 # could not be simulated
@@ -37,7 +39,9 @@ class SequenceStepResult:
     bank_pressure_after_pa: float
     seal_pressure_pa: float | None  # the close-chamber pressure sealing needs (close only)
     outcome: StepOutcome
-    message: str
+    message: str  # results.json's words for ``finding``
+    # how the step ended, typed (text.findings words it in the reader's units)
+    finding: Finding | None = field(default=None, repr=False)
     trace_t_s: tuple[float, ...] = field(default=(), repr=False)
     trace_bank_pa: tuple[float, ...] = field(default=(), repr=False)
 
@@ -116,6 +120,8 @@ class MinimumBank:
     failing_needed_pa: float | None  # the close-chamber pressure its seal needs
     basis: str
     failing_message: str = ""  # that step's message: what it reached, had and needed
+    # that step's outcome, typed (text.findings words it in the reader's units)
+    failing_finding: Finding | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         return {

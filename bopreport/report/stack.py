@@ -9,8 +9,16 @@ from dataclasses import dataclass
 
 from bopreport.outcome.stack import FunctionRow, MinimumBank, SequenceResult, SequenceStepResult
 from bopreport.report.figures import timeline_caption, timelined
-from bopreport.report.format import DASH, fmt_p, fmt_volume, or_dash, simulated_name
+from bopreport.report.format import DASH, fmt_p, fmt_volume, or_dash, prefs, simulated_name
 from bopreport.report.sections import FigureRef
+from bopreport.text.findings import sentence, step_failure, step_text
+
+
+def _failing(m: MinimumBank) -> str:
+    """The failing trial's step outcome in the report's units."""
+    if m.failing_finding is None:
+        return m.failing_message
+    return sentence(m.failing_finding, prefs())
 
 
 def _t(seconds: float | None) -> str:
@@ -56,7 +64,9 @@ def sequence_summary(seq: SequenceResult) -> str:
             f"every step reached its end (closes sealed, opens fully open) in "
             f"{_t(seq.total_time_s)}; {banks}; no limit names this sequence"
         )
-    return f"FAIL at step {seq.first_failed_step}: {seq.message}; {banks}"
+    failed = next((s for s in seq.steps if s.step == seq.first_failed_step), None)
+    why = seq.message if failed is None else step_failure(failed, prefs())
+    return f"FAIL at step {seq.first_failed_step}: {why}; {banks}"
 
 
 def minimum_bank_line(m: MinimumBank) -> str:
@@ -75,7 +85,7 @@ def minimum_bank_line(m: MinimumBank) -> str:
     )
     below = ""
     if m.failing_step is not None and m.minimum > 1:
-        said = f": {m.failing_message}" if m.failing_message else " fails"
+        said = f": {_failing(m)}" if m.failing_message else " fails"
         below = f"; with {m.minimum - 1}, step {m.failing_step}{said}"
     return (
         f"minimum bank '{m.bank}': {m.minimum} bottles for every step to reach its end "
@@ -117,7 +127,7 @@ def timeline_lines(sequences: Sequence[SequenceResult]) -> list[str]:
                 f"{fmt_p(s.bank_pressure_before_pa)} -> {fmt_p(s.bank_pressure_after_pa)}"
             )
             if s.outcome != "PASS":
-                lines.append(f"        {s.message}")
+                lines.append(f"        {step_text(s, prefs())}")
         lines += [f"  {minimum_bank_line(m)}" for m in seq.minimum_banks]
     return lines
 
@@ -149,7 +159,9 @@ def sequence_tables(
         if seq.outcome == "NOT RUN":
             out.append(SequenceTable(seq.id, "NOT RUN", "", STEP_HEADER, (), (seq.message,)))
             continue
-        notes = tuple(f"Step {s.step}: {s.message}" for s in seq.steps if s.outcome != "PASS")
+        notes = tuple(
+            f"Step {s.step}: {step_text(s, prefs())}" for s in seq.steps if s.outcome != "PASS"
+        )
         figure = None
         if id(seq) in keys:
             figure = FigureRef(keys[id(seq)], str(number), timeline_caption(seq))

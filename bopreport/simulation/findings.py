@@ -29,6 +29,13 @@ FindingCode = Literal[
     "seal_assumed",
     "operator_peak",
     "accumulator_check",
+    # how a sequence step ended (studies.sequences)
+    "step_reached",
+    "step_not_opened",
+    "step_surge",
+    "step_no_seal",
+    "step_stalled",
+    "step_timeout",
     # how a run ended (simulation.diagnostics.outcome, simulation.credit.finding)
     "run_sealed",
     "run_opened",

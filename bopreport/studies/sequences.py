@@ -53,9 +53,11 @@ from bopreport.simulation.experiment import (
     StepsOverlap,
     run_experiment,
 )
+from bopreport.simulation.findings import Finding, FindingCode
 from bopreport.simulation.model import Model
 from bopreport.simulation.requirement import ambient_pressures
 from bopreport.simulation.state import bank_state
+from bopreport.text.findings import sentence, step_failure
 from bopreport.units import quantity_text
 
 NOT_BUILT = "not built yet"
@@ -329,7 +331,7 @@ def _run(sequence: str, planned: list[_Planned]) -> SequenceResult:
     if failed is None:
         message = f"every step reached its end; {total:.2f} s from the first command"
     else:
-        message = f"step '{failed.step}' ({failed.function}) failed: {failed.message}"
+        message = step_failure(failed)
     banks = _banks(planned, dict(ran.end_state.drawn))
     outcome = "PASS" if failed is None else "FAIL"
     return SequenceResult(
@@ -359,38 +361,7 @@ def _step_result(p: _Planned, ran: StepResult, on_stack: Stack) -> SequenceStepR
     start_s, fluid = ran.command_time, ran.fluid_drawn
     closing = result.closing_time
     reached = ran.reached
-    duration = ran.end_time - ran.command_time
-    sup = p.params.supply
-    bank = (
-        f"bank '{p.bank.name}' at {_psi(p_before)} before the step and {_psi(p_after)} at its end"
-    )
-    if reached:
-        word = "sealed" if p.step.action == "close" else "opened"
-        message = f"{word} {duration:.2f} s after its command; {bank}"
-    elif p.step.action == "close":
-        seal = result.seal_pressure
-        need = "" if seal is None else f"; sealing needs {_psi(seal)} at the close chamber"
-        credit = result.shear_credit
-        if result.termination == "not_credited" and credit is not None:
-            how = "reached full stroke only by a transient surge, not credited"
-            need = (
-                f"; shearing needs {_psi(credit.chamber_needed)} at the close chamber at rest, "
-                f"the supply held {_psi(credit.chamber_available)} there"
-            )
-        elif result.closed:
-            how = "closed but did not seal"
-        elif result.termination == "stalled":
-            how = "stalled short of closed"
-        else:
-            how = f"did not close within {duration:.3g} s"
-        feeding = (
-            "fed directly by the bank"
-            if p.regulator is None
-            else f"regulator '{p.regulator.name}' set at {_psi(sup.regulator_pressure)}"
-        )
-        message = f"{how}: {bank} ({feeding}){need}"
-    else:
-        message = f"did not open within {duration:.3g} s: {bank}"
+    finding = _step_finding(p, ran, p_before, p_after)
     # the bank over the run, for the report's figure; a regulated source holds its pressure
     p_bank = result.series.get("p_bank")
     if p_bank is not None:
@@ -411,10 +382,39 @@ def _step_result(p: _Planned, ran: StepResult, on_stack: Stack) -> SequenceStepR
         bank_pressure_after_pa=p_after,
         seal_pressure_pa=result.seal_pressure if p.step.action == "close" else None,
         outcome="PASS" if reached else "FAIL",
-        message=message,
+        message=sentence(finding),  # results.json's words (text.findings)
+        finding=finding,
         trace_t_s=trace[0],
         trace_bank_pa=trace[1],
     )
+
+
+def _step_finding(p: _Planned, ran: StepResult, before: float, after: float) -> Finding:
+    """How a step ended, as a typed record (text.findings "step_*" words it): the bank
+    before and after it, and for a close that did not seal what it needed."""
+    result = ran.result
+    values = {"duration": ran.end_time - ran.command_time, "before": before, "after": after}
+    parts = (p.bank.name, "" if p.regulator is None else p.regulator.name)
+    if ran.reached:
+        return Finding("step_reached", where=p.step.action, parts=parts, values=values)
+    if p.step.action != "close":
+        return Finding("step_not_opened", where=p.step.action, parts=parts, values=values)
+    if p.regulator is not None:
+        values["set_point"] = p.params.supply.regulator_pressure
+    if result.seal_pressure is not None:
+        values["seal"] = result.seal_pressure
+    credit = result.shear_credit
+    if result.termination == "not_credited" and credit is not None:
+        code: FindingCode = "step_surge"
+        values["needed"] = credit.chamber_needed
+        values["held"] = credit.chamber_available
+    elif result.closed:
+        code = "step_no_seal"
+    elif result.termination == "stalled":
+        code = "step_stalled"
+    else:
+        code = "step_timeout"
+    return Finding(code, where=p.step.action, parts=parts, values=values)
 
 
 def _banks(planned: list[_Planned], drawn: dict[str, float]) -> tuple[BankResult, ...]:
@@ -605,4 +605,5 @@ def minimum_bottles(
         None if fail is None else fail.seal_pressure_pa,
         basis,
         "" if fail is None else fail.message,
+        None if fail is None else fail.finding,
     )

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from bopreport.constants import P_ATM, PSI
+from bopreport.outcome.stack import SequenceStepResult
 from bopreport.simulation.findings import Finding, Reason
 from bopreport.text.numbers import (
     LENGTH_UNITS,
@@ -20,6 +21,7 @@ from bopreport.text.numbers import (
     in_unit,
 )
 from bopreport.text.outcome import OUTCOMES
+from bopreport.units import quantity_text
 
 Formatter = Callable[[Finding, "Display | None"], str]
 
@@ -250,6 +252,49 @@ def _accumulator(f: Finding, d: Display | None) -> str:
     )
 
 
+def _step(f: Finding, d: Display | None) -> str:
+    """A sequence step (studies.sequences): what it reached, the bank before and after
+    it, and for a close that did not seal what it needed. results.json's pressures are
+    psi (5 figures), as the Sequences sheet's are entered."""
+    v = f.values
+
+    def pres(pa: float) -> str:
+        if d is None:
+            return quantity_text(pa, "psi", "pressure", 5)
+        return in_unit(pa, d.pressure, PRESSURE_UNITS, 4)
+
+    bank_name, regulator = f.parts
+    bank = (
+        f"bank '{bank_name}' at {pres(v['before'])} before the step and {pres(v['after'])} "
+        "at its end"
+    )
+    duration = v["duration"]
+    if f.code == "step_reached":
+        word = "sealed" if f.where == "close" else "opened"
+        return f"{word} {duration:.2f} s after its command; {bank}"
+    if f.code == "step_not_opened":
+        return f"did not open within {duration:.3g} s: {bank}"
+    how = {
+        "step_surge": "reached full stroke only by a transient surge, not credited",
+        "step_no_seal": "closed but did not seal",
+        "step_stalled": "stalled short of closed",
+    }.get(f.code, f"did not close within {duration:.3g} s")
+    feeding = (
+        f"regulator '{regulator}' set at {pres(v['set_point'])}"
+        if regulator
+        else "fed directly by the bank"
+    )
+    need = ""
+    if f.code == "step_surge":
+        need = (
+            f"; shearing needs {pres(v['needed'])} at the close chamber at rest, the supply "
+            f"held {pres(v['held'])} there"
+        )
+    elif "seal" in v:
+        need = f"; sealing needs {pres(v['seal'])} at the close chamber"
+    return f"{how}: {bank} ({feeding}){need}"
+
+
 SENTENCES: dict[str, Formatter] = {
     "volume_check": _volume_check,
     "cavitation": _cavitation,
@@ -263,6 +308,12 @@ SENTENCES: dict[str, Formatter] = {
     "seal_assumed": _seal_assumed,
     "operator_peak": _operator_peak,
     "accumulator_check": _accumulator,
+    "step_reached": _step,
+    "step_not_opened": _step,
+    "step_surge": _step,
+    "step_no_seal": _step,
+    "step_stalled": _step,
+    "step_timeout": _step,
     **OUTCOMES,  # how a run ended (text.outcome)
 }
 
@@ -276,3 +327,13 @@ def reason_text(parts: Reason, display: Display | None = None) -> str:
     """A verdict's reason in words: SI (results.json ``verdict_reason``) when ``display``
     is None, else its records in the reader's units."""
     return "".join(p if isinstance(p, str) else sentence(p, display) for p in parts)
+
+
+def step_text(s: SequenceStepResult, display: Display | None = None) -> str:
+    """A sequence step's outcome: results.json's ``message`` when ``display`` is None."""
+    return s.message if s.finding is None else sentence(s.finding, display)
+
+
+def step_failure(s: SequenceStepResult, display: Display | None = None) -> str:
+    """Why a sequence failed: its first failed step and that step's outcome."""
+    return f"step '{s.step}' ({s.function}) failed: {step_text(s, display)}"
