@@ -127,6 +127,10 @@ class Supply:
     polytropic_exponent: float | None = si("-", None)  # overrides the gas model's n when given
     minimum_operating_pressure: float | None = si("Pa", None)
     regulator_drop: float = si("Pa", 0.0)  # pressure the regulator needs above its set point
+    # the regulator's flow coefficient Cv, US gpm/psi^0.5 as on its data sheet (the model
+    # takes it to SI, Av [m^2], once: hydraulics.fittings.regulator_orifice); None: it
+    # holds its set point at any flow
+    regulator_cv: float | None = si("-", None)
     vent_location: VentLocation = "reservoir"  # reservoir: surface tank; sea: at the BOP depth
     seal_pressure: float | None = si("Pa", None)  # close-chamber pressure that means "sealed"
     seal_pressure_fraction: float = si("-", 0.9)  # used when seal_pressure is None

@@ -283,11 +283,18 @@ def test_bank_fit_reproduces_a_polytropic_law_exactly(law):
 def test_regulator_outlet_is_a_smooth_minimum(law):
     reg = law["regulator_outlet"]
     eps = 1e5
-    p, dp = reg(2e7, 3.5e7, -1e8, 1e6, eps)  # the bank well above: the set point
-    assert p == pytest.approx(2e7, rel=1e-4) and abs(dp) < 1e-4 * 1e8
-    p, dp = reg(2e7, 1.2e7, -1e8, 1e6, eps)  # the bank below: bank less the drop
+    p, dp, dq = reg(2e7, 3.5e7, -1e8, 1e6, eps, 0.01, 0.0)  # the bank well above: the set point
+    assert p == pytest.approx(2e7, rel=1e-4) and abs(dp) < 1e-4 * 1e8 and dq == 0.0
+    p, dp, dq = reg(2e7, 1.2e7, -1e8, 1e6, eps, 0.01, 0.0)  # the bank below: bank less the drop
     assert p == pytest.approx(1.1e7, rel=1e-4) and dp == pytest.approx(-1e8, rel=1e-4)
-    assert reg(2e7, 2.1e7, 1.0, 1e6, eps) == pytest.approx((2e7 - 0.5 * eps, 0.5))  # a == b
+    a_eq_b = reg(2e7, 2.1e7, 1.0, 1e6, eps, 0.0, 0.0)
+    assert a_eq_b == pytest.approx((2e7 - 0.5 * eps, 0.5, 0.0))  # a == b
+    # the orifice loss k q|q| (tests/test_regulator_cv.py holds it to ISA-75.01.01)
+    k, q = 2e10, 0.01
+    p, dp, dq = reg(2e7, 1.2e7, -1e8, 1e6, eps, q, k)  # the bank below: less the orifice
+    assert p == pytest.approx(1.1e7 - k * q * q, rel=1e-4)
+    assert dq == pytest.approx(-2.0 * k * q, rel=1e-4)
+    assert reg(2e7, 1.2e7, -1e8, 1e6, eps, -q, k)[0] == pytest.approx(1.1e7 + k * q * q, rel=1e-4)
 
 
 def test_the_end_of_step_criteria(law):
@@ -387,7 +394,8 @@ def _sweeps():
         yield "end_stops", (v * 1e-5, v, 0.5, 1e9, 1e5, 1e-5)
         yield "shear_force", (0.3 + v * 0.03, 0.3, 2e6, 0.01, 0.05)
         yield "shear_max_ahead", (0.3 + v * 0.03, 0.3, 2e6, 0.01, 0.05)
-        yield "regulator_outlet", (2e7, 2e7 + v * 1e6, -1e8, 1e6, 1e5)
+        yield "regulator_outlet", (2e7, 2e7 + v * 1e6, -1e8, 1e6, 1e5, 0.0, 0.0)
+        yield "regulator_outlet", (2e7, 2e7 + v * 1e6, -1e8, 1e6, 1e5, v * 1e-2, 2e10)
         yield "margin_sealed", (0.5 + v * 1e-3, 0.5, 2e7 + v * 1e6, 2e7 - v * 5e5, 2e7)
         yield "margin_settled", (0.5 + v * 1e-3, 0.5, abs(v) * 1e-4, 1e-4, 2e7 + v * 1e4, 2e7, 1e-3)
         yield "margin_stall_speed", (v, 0.5, 0.25 + v * 0.2, v > 0, 0.5, 0.0, v * 1e-3, 1e-3)

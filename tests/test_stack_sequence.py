@@ -346,10 +346,15 @@ def _spec(steps: list[SequenceStep], **function) -> StackSpec:
                 precharge=PRECHARGE)  # fmt: skip
     fields = {"function": "bsr", "supply": "manifold", "workbook": "bsr.xlsx"} | function
     return StackSpec(
-        banks=(bank, dataclasses.replace(bank, name="deep", location="subsea")),
+        banks=(
+            bank,
+            dataclasses.replace(bank, name="deep", location="subsea"),
+            Bank("ideal", charge=CHARGE, kind="regulated"),
+        ),
         regulators=(
             Regulator("manifold", "surface", SET_POINT),
-            Regulator("droop", "surface", SET_POINT, cv=2.5),
+            # a cv on a regulated bank: the source names no pressure upstream of it
+            Regulator("ideal_droop", "ideal", SET_POINT, cv=2.5),
             Regulator("sea", "deep", SET_POINT),
         ),
         functions=(StackFunction(**fields),),
@@ -370,7 +375,7 @@ OPEN = SequenceStep("s", "2", "bsr", "open", "after", "1")
     [
         ([CLOSE], {"kind": "annular"}, "annular"),
         ([CLOSE], {"workbook": ""}, "inline"),
-        ([CLOSE], {"supply": "droop"}, "flow capacity"),
+        ([CLOSE], {"supply": "ideal_droop"}, "regulated bank"),
         ([dataclasses.replace(CLOSE, until="time", duration=3.0)], {}, "until = time"),
         ([dataclasses.replace(OPEN, reference="3"), dataclasses.replace(CLOSE, step="3")], {},
          "later"),

@@ -39,3 +39,42 @@ def minor_loss(K: float, diameter: float, density: float, Q: float) -> float:
     """
     area = math.pi / 4.0 * diameter**2
     return K * density * Q * abs(Q) / (2.0 * area * area)
+
+
+# The regulator's flow capacity (docs/model.md, the regulator): a fully open
+# pressure-reducing valve passes liquid as an orifice, q = Cv sqrt(dp / SG) (US gpm,
+# psi; SG = rho / rho0, rho0 = fluids.control_valve.rho0, water at 288.15 K), which in
+# SI is q = Av sqrt(dp / rho), Av = Cv gpm sqrt(rho0 / psi) [m^2].
+REGULATOR_ORIFICE = Correlation(
+    "valve_sizing_incompressible",
+    "Regulator flow capacity: outlet = smooth min(set point, bank - drop - rho q|q| / Av^2), "
+    "Av from the regulator's Cv (US gpm/psi^0.5)",
+    "ISA-75.01.01-2007 (IEC 60534-2-1) valve sizing equation for incompressible flow, "
+    "without the choked (F_L) and laminar (F_R) corrections; Cv to Av by CalebBell's fluids",
+    (),
+    "turbulent, non-choked liquid flow through the fully open valve",
+)
+
+
+def regulator_orifice(cv: float | None, density: float) -> tuple[float, float]:
+    """The SI flow coefficient Av [m^2] of a regulator of flow coefficient ``cv`` [US
+    gpm/psi^0.5] and the orifice law's coefficient k = rho / Av^2 [kg/m^7] of
+    dp = k q|q|, for a fluid of ``density`` [kg/m^3]; (inf, 0.0) for None (a
+    regulator that holds its set point at any flow).
+
+    The conversion is fluids' ``convert_flow_coefficient(cv, "Cv", "Av")``
+    (ISA-75.01.01 / IEC 60534-2-1: Cv of water at 1 psi, Kv = Cv / 1.1561 of water at
+    1 bar, Av = Cv gpm sqrt(rho0 / psi), rho0 = 999.1 kg/m^3, water at 288.15 K), so
+    that dp = SG (q / Cv)^2 in US units with SG = rho / rho0. Raises ValueError for a
+    cv that is not finite and positive, or a density that is not positive.
+    """
+    if cv is None:
+        return math.inf, 0.0
+    if not (math.isfinite(cv) and cv > 0.0):
+        raise ValueError(f"the regulator's cv must be finite and positive, got {cv!r}")
+    if not density > 0.0:
+        raise ValueError(f"the fluid density must be positive, got {density!r}")
+    from fluids.control_valve import convert_flow_coefficient  # about 0.2 s: only with a cv
+
+    av = float(convert_flow_coefficient(cv, "Cv", "Av"))
+    return av, density / (av * av)

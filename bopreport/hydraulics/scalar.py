@@ -491,19 +491,67 @@ def bank_pressure(
 
 @jcompile
 def regulator_outlet(
-    p_set: float, p_bank: float, dp_bank: float, drop: float, eps: float
-) -> tuple[float, float]:
-    """Pressure at a bank-fed regulator's outlet [Pa], and its derivative in the bank's
-    delivered volume [Pa/m^3] (``dp_bank`` that of the bank pressure p_bank [Pa]).
+    p_set: float, p_bank: float, dp_bank: float, drop: float, eps: float, q: float, k: float
+) -> tuple[float, float, float]:
+    """Pressure at a bank-fed regulator's outlet [Pa], and its derivatives in the bank's
+    delivered volume [Pa/m^3] (``dp_bank`` that of the bank pressure p_bank [Pa]) and in
+    the flow out of the regulator q [m^3/s] [Pa s/m^3].
 
-    The smooth minimum of the set point p_set [Pa] and the bank pressure less the
-    regulator's drop [Pa]: ``(a + b - sqrt((a - b)^2 + eps^2)) / 2``, eps [Pa] the
-    smoothing width (Model.reg_eps). Range: any pressures.
+    The smooth minimum of the set point p_set [Pa] and what the fully open valve passes
+    on: the bank pressure less the regulator's drop [Pa] and less its orifice loss at q,
+    ``b = p_bank - drop - k q|q|``: ``(a + b - sqrt((a - b)^2 + eps^2)) / 2``, eps [Pa]
+    the smoothing width (Model.reg_eps). k = rho / Av^2 [kg/m^7] is the orifice law of
+    the valve's flow coefficient Av [m^2] (q = Av sqrt(dp / rho): ISA-75.01.01 /
+    IEC 60534-2-1 for incompressible, turbulent, non-choked flow; Av from the data
+    sheet's Cv, docs/model.md); k = 0: no orifice loss, a regulator that holds its set
+    point at any flow (the same bits as without the term). q|q| makes a reverse flow
+    (into the regulator) raise the outlet alike. Range: any pressures, k >= 0.
     """
     a = p_set
     b = p_bank - drop
+    db_dq = 0.0
+    if k != 0.0:
+        aq = abs(q)
+        b -= k * q * aq
+        db_dq = -2.0 * k * aq
     r = math.sqrt((a - b) * (a - b) + eps * eps)
-    return 0.5 * (a + b - r), 0.5 * (1.0 + (a - b) / r) * dp_bank
+    w = 0.5 * (1.0 + (a - b) / r)  # d(smooth min)/db
+    return 0.5 * (a + b - r), w * dp_bank, w * db_dq
+
+
+@jcompile
+def source_line_flow(
+    Q: float, p_down: float, groups: Sequence, kq: float, Z: float, p_set: float,
+    p_bank: float, dp_bank: float, drop: float, eps: float, k: float,
+) -> tuple[float, float, float, float]:  # fmt: skip
+    """Flow Q_t [m^3/s] through the line a regulator with an orifice law (k > 0,
+    :func:`regulator_outlet`) feeds, its slope, the regulator's outlet pressure and
+    that pressure's derivative in the bank's delivered volume.
+
+    The regulator passes the line's flow, so its outlet depends on Q_t:
+    ``Z (Q_t - Q) + loss(Q_t) = p_src(Q_t) - p_down`` (:func:`line_flow` with the
+    source's pressure p_src at the flow; p_down [Pa] the pressure at the line's far end
+    plus its head), solved by Newton from Q_t = Q. The residual's slope
+    Z + loss'(Q_t) - dp_src/dQ_t is at least Z (the outlet falls as the flow rises), so
+    the root is unique. The outlet's smooth minimum bends the residual more than the
+    line's loss does, so Newton ends at a step of 1e-8 |Q_t| (one step more than
+    :func:`line_flow`'s 1e-5: the error left is then far below the integrator's and the
+    finite differences' resolution). Returns Q_t, the slope
+    less Z, ``loss'(Q_t) - dp_src/dQ_t`` [Pa s/m^3] (the Jacobian's dQ_t/d(state) are
+    :func:`line_flow`'s with it for loss'), p_src [Pa] at Q_t and dp_src/dV [Pa/m^3].
+    Range: as :func:`line_flow` and :func:`regulator_outlet`.
+    """
+    Qt = Q
+    for _ in range(60):
+        p, dpv, dpq = regulator_outlet(p_set, p_bank, dp_bank, drop, eps, Qt, k)
+        loss, dloss = line_loss(Qt, groups, kq)
+        slope = dloss - dpq
+        step = (Z * (Qt - Q) + loss - (p - p_down)) / (Z + slope)
+        Qt -= step
+        if abs(step) <= 1.0e-8 * abs(Qt) + 1.0e-15:
+            p, dpv, _ = regulator_outlet(p_set, p_bank, dp_bank, drop, eps, Qt, k)
+            return Qt, slope, p, dpv
+    raise ArithmeticError("line flow did not converge")  # pragma: no cover (monotone)
 
 
 # ------------------------------------------------------------- the end-of-step criteria

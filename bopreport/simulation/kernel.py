@@ -67,6 +67,7 @@ from bopreport.hydraulics.scalar import (  # compiled by _functions(), then boun
     shear_force,
     shear_max_ahead,
     smoothstep,
+    source_line_flow,
     stribeck_friction,
 )
 from bopreport.simulation import _scipy_fast
@@ -82,8 +83,9 @@ from bopreport.simulation.model import Model
     # the event margins' constants (solver._Run): the model's, then the solver's
     T_OPEN, X_CLOSED, X_OPENED, X_SEVERED, F_STATIC, DZ_P, DZ_R,
     V_STALL, Q_STALL, P_SEAL, SETTLE_TOL,
+    REG_K,
     NF,
-) = range(62)  # fmt: skip
+) = range(63)  # fmt: skip
 # Integer constants, by position in Ix.
 (
     CLOSING, STRIBECK, HAS_BANK, BANK_REAL, B_NINT, HAS_SHEAR,
@@ -160,6 +162,7 @@ def pack(model: Model) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, 
         STOP_DELTA: m.stop_delta, STROKE: m.S,
         T_OPEN: m.t_valve_open, X_CLOSED: m.x_closed, X_OPENED: m.x_opened,
         F_STATIC: m.F_static, DZ_P: m.dz_a + m.lb.dz, DZ_R: m.lc.dz + m.dz_d,
+        REG_K: m.reg_k,
     }  # fmt: skip
     for k, v in vals.items():
         F[k] = v
@@ -205,15 +208,21 @@ def pack(model: Model) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, 
 # functions call each other).
 
 
-def source(F, Ix, B, Vd):
-    """Model.source_pressure (BankCurve.pressure through the regulator)"""
-    if Ix[HAS_BANK] == 0:
-        return F[P_SET], 0.0
-    pb, dpb = bank_pressure(
+def bank(F, Ix, B, Vd):
+    """BankCurve.pressure"""
+    return bank_pressure(
         Vd, F[B_V1], F[B_V0], F[B_P1], F[B_N], F[B_DVX], F[B_ATM], Ix[BANK_REAL] == 1,
         F[B_U0], F[B_H], Ix[B_NINT], B[0], B[1], B[2], B[3],
     )  # fmt: skip
-    return regulator_outlet(F[P_SET], pb, dpb, F[REG_DROP], F[REG_EPS])
+
+
+def source(F, Ix, B, Vd):
+    """Model.source_pressure (BankCurve.pressure through the regulator, at no flow)"""
+    if Ix[HAS_BANK] == 0:
+        return F[P_SET], 0.0
+    pb, dpb = bank(F, Ix, B, Vd)
+    p, dp, _ = regulator_outlet(F[P_SET], pb, dpb, F[REG_DROP], F[REG_EPS], 0.0, 0.0)
+    return p, dp
 
 
 def flows(t, s, F, Ix, L, G, B, D, Qt):
@@ -221,7 +230,14 @@ def flows(t, s, F, Ix, L, G, B, D, Qt):
     w, _ = smoothstep((t - F[T_SIGNAL]) / F[T_RAMP])
     sv = F[S_MIN] + (1.0 - F[S_MIN]) * w
     ramp = 1.0 / (sv * sv)
-    p_src, dpsrc = source(F, Ix, B, s[Ix[IVS]])
+    # a regulator with a cv (Model.regulator): the first line solves with its outlet
+    cv = Ix[HAS_BANK] == 1 and F[REG_K] != 0.0
+    if cv:
+        p_src, dpsrc = 0.0, 0.0
+        pb, dpb = bank(F, Ix, B, s[Ix[IVS]])
+    else:
+        p_src, dpsrc = source(F, Ix, B, s[Ix[IVS]])
+        pb, dpb = 0.0, 0.0
     ipU, ipD = Ix[IPU], Ix[IPD]
     for k in range(4):
         if L[k, L_PRESENT] == 0.0:
@@ -239,8 +255,15 @@ def flows(t, s, F, Ix, L, G, B, D, Qt):
         Z = L[k, L_Z]
         iQ = int(L[k, L_IQ])
         kq = L[k, L_KQF] + L[k, L_KQS] * ramp
-        dp0 = p_up - p_dn - F[RHOG] * L[k, L_DZ]
-        Qt[k], dloss = line_flow(s[iQ], dp0, G[k, : int(L[k, L_NG])], kq, Z)
+        grp = G[k, : int(L[k, L_NG])]
+        if cv and up < 0:  # Lines._partial with the regulator: source_line_flow
+            hz = p_dn + F[RHOG] * L[k, L_DZ]
+            Qt[k], dloss, _, dpsrc = source_line_flow(
+                s[iQ], hz, grp, kq, Z, F[P_SET], pb, dpb, F[REG_DROP], F[REG_EPS], F[REG_K]
+            )  # fmt: skip
+        else:
+            dp0 = p_up - p_dn - F[RHOG] * L[k, L_DZ]
+            Qt[k], dloss = line_flow(s[iQ], dp0, grp, kq, Z)
         g = 1.0 / (Z + dloss)
         D[k, iQ] += Z * g
         if up >= 0:
@@ -514,7 +537,7 @@ def event_step(t, y, F, Ix, L, B, K, g):
 
 # The assembly, compiled after the laws (scalar.compiled()) in this order
 _ORDER = (
-    "source", "flows", "forces", "chambers", "rhs_into", "rhs", "jac_into", "jac",
+    "bank", "source", "flows", "forces", "chambers", "rhs_into", "rhs", "jac_into", "jac",
     "rhs_counted", "jac_counted", "static_pressures", "resist_force_static", "drive_force_bound",
     "stall_margin", "seal_margin", "settled_margin", "margin", "event_step",
 )  # fmt: skip

@@ -26,7 +26,11 @@ import math
 
 from bopreport.constants import G
 from bopreport.hydraulics.friction import pipe_loss_coefficient
-from bopreport.hydraulics.scalar import line_flow, line_loss  # the laws, written once
+from bopreport.hydraulics.scalar import (  # the laws, written once
+    line_flow,
+    line_loss,
+    source_line_flow,
+)
 from bopreport.parameters import Circuit, Line
 
 __all__ = [
@@ -37,6 +41,7 @@ __all__ = [
     "face_impedance",
     "line_flow",
     "line_loss",
+    "source_line_flow",
 ]
 
 FACE_IMPEDANCE = 1.0  # x rho c L / V of the adjoining line, at each chamber face [-]
@@ -137,23 +142,36 @@ class Lines:
         self.iQa, self.iQb, self.iQc, self.iQd = iQa, iQb, iQc, iQd
         self.ipU, self.ipD, self.iP, self.iR, self.iVs = ipU, ipD, iP, iR, iVs
 
-    def flows(self, s: list[float], p_src: float, ramp: float) -> tuple[float, float, float, float]:
+    def flows(
+        self, s: list[float], p_src: float, ramp: float, reg: tuple | None = None
+    ) -> tuple[float, float, float, float]:
         """Line flows Q_t of the positions a, b, c, d at state s [m^3/s].
 
         ``ramp`` = s(t)^-2 multiplies the SPM valves' loss. An empty supply (vent) line
-        carries the flow of the function line next to it.
+        carries the flow of the function line next to it. ``reg``: a regulator whose
+        outlet falls with its flow (:meth:`Model.regulator
+        <bopreport.simulation.model.Model.regulator>`), which the first line's flow
+        then solves with (:func:`~bopreport.hydraulics.scalar.source_line_flow`).
         """
         rhog = self.rhog
         a, b, c, d = self.a, self.b, self.c, self.d
         if a is not None:
             pU = s[self.ipU]
-            dp0 = p_src - pU - rhog * a.dz
-            Qa, _ = line_flow(s[self.iQa], dp0, a.groups, a.kq_fixed + a.kq_spm * ramp, a.Z)
+            kq = a.kq_fixed + a.kq_spm * ramp
+            if reg is None:
+                dp0 = p_src - pU - rhog * a.dz
+                Qa, _ = line_flow(s[self.iQa], dp0, a.groups, kq, a.Z)
+            else:
+                Qa = source_line_flow(s[self.iQa], pU + rhog * a.dz, a.groups, kq, a.Z, *reg)[0]
             p_up = pU
         else:
             p_up = p_src
-        dp0 = p_up - s[self.iP] - rhog * b.dz
-        Qb, _ = line_flow(s[self.iQb], dp0, b.groups, b.kq_fixed + b.kq_spm * ramp, b.Z)
+        kq = b.kq_fixed + b.kq_spm * ramp
+        if a is None and reg is not None:
+            Qb = source_line_flow(s[self.iQb], s[self.iP] + rhog * b.dz, b.groups, kq, b.Z, *reg)[0]
+        else:
+            dp0 = p_up - s[self.iP] - rhog * b.dz
+            Qb, _ = line_flow(s[self.iQb], dp0, b.groups, kq, b.Z)
         if a is None:
             Qa = Qb
         if d is not None:
@@ -170,9 +188,14 @@ class Lines:
 
     def _partial(
         self, ln: LineModel, iQ: int, up: int, dn: int, p_up: float, p_dn: float, kq: float,
-        s: list[float], dpsrc: float,
+        s: list[float], dpsrc: float, reg: tuple | None = None,
     ) -> tuple[int, dict[int, float], float]:  # fmt: skip
-        Qt, dloss = line_flow(s[iQ], p_up - p_dn - self.rhog * ln.dz, ln.groups, kq, ln.Z)
+        if up < 0 and reg is not None:  # fed by a regulator whose outlet falls with flow
+            Qt, dloss, _, dpsrc = source_line_flow(
+                s[iQ], p_dn + self.rhog * ln.dz, ln.groups, kq, ln.Z, *reg
+            )
+        else:
+            Qt, dloss = line_flow(s[iQ], p_up - p_dn - self.rhog * ln.dz, ln.groups, kq, ln.Z)
         g = 1.0 / (ln.Z + dloss)
         d = {iQ: ln.Z * g}
         if up >= 0:
@@ -184,12 +207,13 @@ class Lines:
         return iQ, d, Qt
 
     def partials(
-        self, s: list[float], p_src: float, dpsrc: float, ramp: float
+        self, s: list[float], p_src: float, dpsrc: float, ramp: float, reg: tuple | None = None
     ) -> list[tuple[int, dict[int, float], float]]:
         """For each position a, b, c, d: (index of its Q state or -1, dQ_t/d state, Q_t).
 
-        ``dpsrc`` is d p_src / d V_src (a bank-fed source); an empty line repeats its
-        neighbour's entry with index -1.
+        ``dpsrc`` is d p_src / d V_src (a bank-fed source); ``reg`` as in :meth:`flows`
+        (the first line's flow and its partials then solve with the regulator's outlet
+        at that flow); an empty line repeats its neighbour's entry with index -1.
         """
         a, b, c, d = self.a, self.b, self.c, self.d
         iP, iR = self.iP, self.iR
@@ -198,11 +222,12 @@ class Lines:
         if a is not None:
             pU = s[self.ipU]
             kq = a.kq_fixed + a.kq_spm * ramp
-            res.append(one(a, self.iQa, -1, self.ipU, p_src, pU, kq, s, dpsrc))
+            res.append(one(a, self.iQa, -1, self.ipU, p_src, pU, kq, s, dpsrc, reg))
             ub, pub = self.ipU, pU
         else:
             ub, pub = -1, p_src
-        rb = one(b, self.iQb, ub, iP, pub, s[iP], b.kq_fixed + b.kq_spm * ramp, s, dpsrc)
+        kqb = b.kq_fixed + b.kq_spm * ramp
+        rb = one(b, self.iQb, ub, iP, pub, s[iP], kqb, s, dpsrc, reg)
         if a is None:
             res.append((-1, rb[1], rb[2]))
         res.append(rb)

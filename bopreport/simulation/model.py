@@ -48,7 +48,7 @@ from bopreport.constants import G
 from bopreport.hydraulics.aeration import MERRITT, effective_bulk_modulus
 from bopreport.hydraulics.correlation import Correlation, Range
 from bopreport.hydraulics.drag import HAIDER_LEVENSPIEL, drag_force, equivalent_length
-from bopreport.hydraulics.fittings import MINOR_LOSS
+from bopreport.hydraulics.fittings import MINOR_LOSS, REGULATOR_ORIFICE, regulator_orifice
 from bopreport.hydraulics.friction import COLEBROOK, HAGEN_POISEUILLE, smoothstep
 from bopreport.hydraulics.gas import GAS_LAWS, BankCurve, bank_curve_from_supply
 from bopreport.hydraulics.scalar import (  # the laws, written once (the kernel compiles them)
@@ -189,6 +189,12 @@ class Model:
             raise ValueError(f"supply mode must be 'regulated' or 'accumulator', got {sup.mode!r}")
         self.reg_drop = sup.regulator_drop
         self.reg_eps = REGULATOR_SMOOTHING * max(self.p_set, 1.0e5)
+        self.reg_av, self.reg_k = regulator_orifice(sup.regulator_cv, self.rho)
+        if self.reg_k and self.bank is None:
+            raise ValueError(
+                "Supply.regulator_cv needs an accumulator supply (supply_mode = "
+                "accumulator): a regulated source names no pressure upstream of its regulator"
+            )
         # SPM valve opening s(t)
         self.t_signal = sup.signal_delay
         self.t_ramp = max(sup.spm_opening_time, MIN_VALVE_RAMP)
@@ -296,6 +302,8 @@ class Model:
             out.append(SHEAR[self.params.drill_pipe.shear_method].correlation)
         if self.bank is not None:
             out.append(GAS_LAWS[self.params.supply.gas_model].correlation)
+        if self.reg_k:
+            out.append(REGULATOR_ORIFICE)
         return tuple(out)
 
     # ------------------------------------------------------------------ layout
@@ -319,6 +327,8 @@ class Model:
             self.ipD = len(names)
             names.append("p_D")
         self._append_tail_states(names)
+        # the flow out of the regulator: the first line's (supply, else pressurised)
+        self.iQsrc = self.iQa if self.la else self.iQb
         iP, iR = (2, 3) if self.closing else (3, 2)
         self.circuit.bind(
             self.iQa, self.iQb, self.iQc, self.iQd, self.ipU, self.ipD, iP, iR, self.iVs
@@ -342,12 +352,41 @@ class Model:
         self.state_names = tuple(names)
         self.n = len(names)
 
-    def source_pressure(self, V_src: float) -> tuple[float, float]:
-        """Pressure at the regulator outlet [Pa] and d/dV_src (bank-fed regulator)."""
+    def source_pressure(self, V_src: float, q: float = 0.0) -> tuple[float, float]:
+        """Pressure at the regulator outlet [Pa] and d/dV_src (bank-fed regulator) with
+        the flow q [m^3/s] out of it (0: at rest, the static pressure)."""
+        return self.source_outlet(V_src, q)[:2]
+
+    def source_outlet(self, V_src: float, q: float) -> tuple[float, float, float]:
+        """Pressure at the regulator outlet [Pa] and its derivatives in V_src [Pa/m^3]
+        and in the flow q out of the regulator [Pa s/m^3]
+        (:func:`~bopreport.hydraulics.scalar.regulator_outlet`)."""
         if self.bank is None:
-            return self.p_set, 0.0
+            return self.p_set, 0.0, 0.0
         pb, dpb = self.bank.pressure(V_src)
-        return regulator_outlet(self.p_set, pb, dpb, self.reg_drop, self.reg_eps)
+        return regulator_outlet(self.p_set, pb, dpb, self.reg_drop, self.reg_eps, q, self.reg_k)
+
+    def regulator(self, V_src: float) -> tuple[float, float, float, float, float, float] | None:
+        """The arguments of :func:`~bopreport.hydraulics.scalar.source_line_flow` after
+        the line's own: ``(p_set, p_bank, dp_bank/dV, drop, eps, k)`` at the bank's
+        account V_src, for a regulator whose outlet falls with its flow (a cv); None for
+        one that holds its set point at any flow (the line then sees
+        :meth:`source_pressure`)."""
+        if not self.reg_k or self.bank is None:
+            return None
+        pb, dpb = self.bank.pressure(V_src)
+        return self.p_set, pb, dpb, self.reg_drop, self.reg_eps, self.reg_k
+
+    def _supply(self, s: list[float]) -> tuple[float, float, tuple | None]:
+        """What the first line sees at state s: the source pressure and its derivative in
+        V_src (at no flow), and :meth:`regulator` (the outlet at the line's flow)."""
+        reg = self.regulator(s[self.iVs])
+        if reg is not None:  # the first line solves with the outlet at its flow
+            return self.source_outlet(s[self.iVs], 0.0)[0], 0.0, reg
+        if self.bank is None:
+            return self.p_set, 0.0, None
+        p, dp = self.source_pressure(s[self.iVs])
+        return p, dp, None
 
     def static_pressures(self, V_src: float) -> tuple[float, float]:
         """Static pressures at the pressurised and the return chamber [Pa] (no flow)."""
@@ -474,8 +513,8 @@ class Model:
 
     def _flows(self, t: float, s: list[float]) -> tuple[float, float, float, float]:
         """Line flows Q_t of the four line positions (a, b, c, d) [m^3/s]."""
-        p_src = self.p_set if self.bank is None else self.source_pressure(s[self.iVs])[0]
-        return self.circuit.flows(s, p_src, self._ramp(t))
+        p_src, _, reg = self._supply(s)
+        return self.circuit.flows(s, p_src, self._ramp(t), reg)
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         """dy/dt at (t, y)."""
@@ -548,11 +587,8 @@ class Model:
 
     def _line_partials(self, t: float, s: list[float]) -> list[tuple[int, dict[int, float], float]]:
         """For each line position a, b, c, d: (index of its Q state or -1, dQ_t/d state, Q_t)."""
-        if self.bank is None:
-            p_src, dpsrc = self.p_set, 0.0
-        else:
-            p_src, dpsrc = self.source_pressure(s[self.iVs])
-        return self.circuit.partials(s, p_src, dpsrc, self._ramp(t))
+        p_src, dpsrc, reg = self._supply(s)
+        return self.circuit.partials(s, p_src, dpsrc, self._ramp(t), reg)
 
     def _bulk(self, p: float) -> tuple[float, float]:
         """beta_eff(p) [Pa] and its pressure derivative (the liquid's beta without air)."""
@@ -696,13 +732,13 @@ class Model:
         s = y.tolist()
         x, v, pC, pO = s[0], s[1], s[2], s[3]
         Vs = s[self.iVs]
-        p_src = self.source_pressure(Vs)[0]
+        Qa, Qb, Qc, Qd = self._flows(t, s)
+        p_src = self.source_outlet(Vs, Qa)[0]  # at the flow out of the regulator
         row = [x, v, pC, pO]
         if self.la is not None:
             row.append(s[self.ipU])
         if self.ld is not None:
             row.append(s[self.ipD])
-        Qa, Qb, Qc, Qd = self._flows(t, s)
         # nominal directions: supply -> close chamber, open chamber -> vent
         if self.closing:
             Qs, Qcl, Qop, Qv = Qa, Qb, Qc, Qd

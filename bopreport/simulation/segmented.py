@@ -48,7 +48,7 @@ from bopreport.hydraulics.compliance import HOSE_EXPANSION, KORTEWEG
 from bopreport.hydraulics.correlation import Correlation
 from bopreport.parameters import Line, Parameters
 from bopreport.simulation.line_cells import Cell, split_line
-from bopreport.simulation.lines import FACE_IMPEDANCE, line_flow
+from bopreport.simulation.lines import FACE_IMPEDANCE, line_flow, source_line_flow
 from bopreport.simulation.model import Model
 from bopreport.simulation.scenarios import Scenario
 
@@ -253,16 +253,18 @@ class SegmentedModel(Model):
         """Through-flows Q_t of every cell (state order) and, with ``partials``, for each
         the pairs (state index, dQ_t/d state)."""
         ramp = self._ramp(t)
-        if self.bank is None:
-            p_src, dpsrc = self.p_set, 0.0
-        else:
-            p_src, dpsrc = self.source_pressure(s[self.iVs])
+        p_src, dpsrc, reg = self._supply(s)
         p_vent = self.p_vent
         flows, parts = [], []
         for iQ, up, dn, _, groups, kqf, kqs, hz, Z, _ in self.branches:
             pu = s[up] if up >= 0 else p_src
             pd = s[dn] if dn >= 0 else p_vent
-            Qt, dloss = line_flow(s[iQ], pu - pd - hz, groups, kqf + kqs * ramp, Z)
+            if up < 0 and reg is not None:  # the first cell, fed by a regulator with a cv
+                Qt, dloss, _, dpsrc = source_line_flow(
+                    s[iQ], pd + hz, groups, kqf + kqs * ramp, Z, *reg
+                )
+            else:
+                Qt, dloss = line_flow(s[iQ], pu - pd - hz, groups, kqf + kqs * ramp, Z)
             flows.append(Qt)
             if partials:
                 g = 1.0 / (Z + dloss)

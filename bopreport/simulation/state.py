@@ -100,7 +100,7 @@ class State:
         s = [float(u) for u in y]
         a, d = model.la is not None, model.ld is not None
         Vs = s[model.iVs]
-        p_src = model.source_pressure(Vs)[0]
+        p_src = model.source_pressure(Vs, s[model.iQsrc])[0]  # at the flow out of it
         p_pressurised = s[model.ipU] if a else p_src  # the pressurised line's SPM end
         p_return = s[model.ipD] if d else model.p_vent
         Qb, Qc = s[model.iQb], s[model.iQc]
@@ -203,6 +203,7 @@ class StateSlots(Protocol):
     iQb: int
     iQc: int
     iQd: int
+    iQsrc: int  # the flow state of the line leaving the regulator
     ipU: int
     ipD: int
     iVs: int
@@ -213,7 +214,7 @@ class StateSlots(Protocol):
     air: float
     bank: BankCurve | None
 
-    def source_pressure(self, V_src: float) -> tuple[float, float]: ...
+    def source_pressure(self, V_src: float, q: float = 0.0) -> tuple[float, float]: ...
 
 
 class RestSlots(StateSlots, Protocol):

@@ -12,8 +12,11 @@ bank starts. Every sequence starts from its banks at charge.
 Built: steps that do not overlap in time (``after`` a step, or ``at`` a time after the
 steps before have ended), ram functions, banks at the surface or subsea (accumulator or
 regulated; a subsea bank read at depth, :func:`feed`),
-regulators without a flow capacity. Everything else is refused with the row named and
-the words "not built yet", never simulated as something it is not.
+regulators that hold their set point at any flow and, on an accumulator bank, regulators
+with a flow capacity (cv: the outlet droops once the bank less the orifice loss at the
+flow falls below the set point, docs/model.md). Everything else is refused with the row
+named and the words "not built yet" (a cv on a regulated bank; one regulator with a cv
+feeding two functions that move together), never simulated as something it is not.
 """
 
 from __future__ import annotations
@@ -110,11 +113,12 @@ def feed(stack: StackSpec, supply: str, where: str, site: Parameters | None = No
     bank = banks.get(regulator.bank if regulator is not None else supply)
     if bank is None:  # the workbook rules make this an error; kept for direct callers
         raise NotBuilt(f"{where}: supply '{supply}' names no Banks or Regulators row")
-    if regulator is not None and regulator.cv is not None:
+    if regulator is not None and regulator.cv is not None and bank.kind == "regulated":
         raise NotBuilt(
             f"{where}: regulator '{regulator.name}' has a flow capacity (cv "
-            f"{regulator.cv:g}); a regulator that droops with flow is {NOT_BUILT} (leave cv "
-            "blank for one that holds its set point at any flow)"
+            f"{regulator.cv:g}) on the regulated bank '{bank.name}', whose source names no "
+            f"pressure upstream of the regulator; a cv on a regulated bank is {NOT_BUILT} "
+            "(leave cv blank, or feed it from an accumulator bank)"
         )
     if site is None:
         if bank.location != "surface":
@@ -132,8 +136,9 @@ def fed_parameters(params: Parameters, fed: Feed) -> Parameters:
     regulator's drop, the vent, its seal criterion); the bank's gas, bottles,
     pressures and temperature are the Banks row's (a subsea bank's at depth: its charge
     and minimum above the sea plus the sea head, its deck precharge at the seabed
-    temperature, :func:`~bopreport.compliance.sizing.bank_reading`), the set point the
-    Regulators row's. A function fed from an accumulator bank directly sees the bank's
+    temperature, :func:`~bopreport.compliance.sizing.bank_reading`), the set point and
+    the flow capacity (cv; blank: none) the Regulators row's (fed by the bank directly:
+    no cv). A function fed from an accumulator bank directly sees the bank's
     pressure (the model's regulator at a set point of the charge: its smoothing, 1 % of
     the set point, takes at most half of that off the bank's pressure near charge)."""
     bank, reading = fed.bank, fed.reading
@@ -143,6 +148,7 @@ def fed_parameters(params: Parameters, fed: Feed) -> Parameters:
         "minimum_operating_pressure": reading.minimum,
         "polytropic_exponent": None,
         "deck_temperature": None,
+        "regulator_cv": None if fed.regulator is None else fed.regulator.cv,
     }
     if bank.kind == "regulated":
         supply = dataclasses.replace(
@@ -217,6 +223,7 @@ def _plan(
             )
         checked.append((row, function, feed(stack, function.supply, where, site)))
     _in_order(rows)
+    _one_flow_per_regulator(rows, [fed for _, _, fed in checked])
     planned = []
     for row, function, fed in checked:
         own = load(function)
@@ -255,6 +262,30 @@ def _same_site(row: SequenceStep, own: Parameters, fed: Feed) -> None:
             f"workbook of '{row.function}' describes {where}; a function on a subsea bank "
             "is simulated at the bank's depth: give both workbooks the same depth and sea water"
         )
+
+
+def _one_flow_per_regulator(rows: list[SequenceStep], fed: list[Feed]) -> None:
+    """Steps that move together (start = with, grouped as the experiment groups them)
+    each draw through their own regulator's cv at their own flow: two of them on one
+    Regulators row with a cv would pass their summed flow through it, which the coupled
+    run does not model, so that is NotBuilt naming the row."""
+    group: dict[str, int] = {}  # step -> index of the first step of its group
+    for i, row in enumerate(rows):
+        ref = row.reference or (rows[i - 1].step if i else "")
+        group[row.step] = group.get(ref, i) if row.start == "with" and i else i
+    seen: dict[tuple[int, str], SequenceStep] = {}
+    for row, f in zip(rows, fed, strict=True):
+        reg = f.regulator
+        if reg is None or reg.cv is None:
+            continue
+        other = seen.setdefault((group[row.step], reg.name), row)
+        if other is not row:
+            raise NotBuilt(
+                f"{_row(row)}: it moves with step '{other.step}' through the same regulator "
+                f"'{reg.name}' (Regulators row, cv {reg.cv:g}); one regulator with a cv "
+                f"passing the flow of two functions that move together is {NOT_BUILT} (give "
+                "each function its own Regulators row, or leave cv blank)"
+            )
 
 
 def _in_order(rows: list[SequenceStep]) -> None:
@@ -387,6 +418,7 @@ def _step_result(p: _Planned, ran: StepResult, on_stack: Stack) -> SequenceStepR
             "fed directly by the bank"
             if p.regulator is None
             else f"regulator '{p.regulator.name}' set at {_psi(sup.regulator_pressure)}"
+            + ("" if p.regulator.cv is None else f", cv {p.regulator.cv:g}")
         )
         message = f"{how}: {bank} ({feeding}){need}"
     else:

@@ -207,6 +207,21 @@ def regulator_held_through_stroke(c: Context) -> list[Issue]:
     return c.warning("Supply", "regulator_pressure", message)
 
 
+def regulator_cv_needs_a_bank(c: Context) -> list[Issue]:
+    """An error for a regulator_cv on a regulated supply: the orifice loss is taken off
+    the bank's pressure, and a regulated source names none upstream of its regulator."""
+    sup = c.values("Supply")
+    if sup.get("regulator_cv") is None or sup.get("supply_mode") != "regulated":
+        return []
+    return c.error(
+        "Supply",
+        "regulator_cv",
+        f"{c.named('Supply', 'regulator_cv')} needs supply_mode = accumulator: the "
+        "regulator's orifice loss is taken off the bank's pressure, and a regulated source "
+        "names no pressure upstream of its regulator (leave it blank, or describe the bank)",
+    )
+
+
 def minimum_below_charge(c: Context) -> list[Issue]:
     return _ordered(c, "error", _MOP, operator.lt, _CHARGE, "must be below")
 
@@ -739,6 +754,7 @@ RULES: tuple[Rule, ...] = (
     required_when,
     regulator_within_charge,
     regulator_held_through_stroke,
+    regulator_cv_needs_a_bank,
     minimum_below_charge,
     minimum_above_precharge,
     well_within_rating,

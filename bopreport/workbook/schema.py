@@ -409,6 +409,10 @@ FLUID = ParameterSheet(
 # A bank's precharge and minimum operating pressure: the surface example's 1000 / 1200 psi
 # to the subsea example's 3690 / 3890 psi at depth; up to the charge's usual 7500 psi.
 BANK_PRESSURE_USUAL = (500 * PSI, 7500 * PSI)
+# a regulator's Cv [US gpm/psi^0.5] outside this is no BOP control regulator: at 0.1 it
+# passes about 3 gpm of control fluid at 1000 psi across it, above 100 it is a valve of
+# about 3 in bore or more (an order-of-magnitude bound of valve Cv per bore, no standard)
+CV_USUAL = (0.1, 100.0)
 
 SUPPLY = ParameterSheet(
     "Supply",
@@ -557,6 +561,19 @@ SUPPLY = ParameterSheet(
             default=0.0,
             valid=(0.0, None),
             usual=(0.0, 500 * PSI),
+        ),
+        Key(
+            "regulator_cv",
+            "float",
+            "Flow coefficient Cv of the regulator in US gpm/psi^0.5 (data sheet): its outlet "
+            "is the set point, or less once the bank less regulator_drop and the valve's "
+            "orifice loss SG (q / Cv)^2 at the flow q is below it (accumulator supply only); "
+            "blank: holds its set point at any flow.",
+            default=None,
+            valid=POS,
+            open_low=True,
+            usual=CV_USUAL,
+            source="regulator data sheet",
         ),
         Key(
             "vent_location",
@@ -1996,8 +2013,10 @@ BANKS = TableSheet(
 REGULATORS = TableSheet(
     "Regulators",
     "Optional: pressure-reducing valves on the banks (manifold, annular regulators), one "
-    "per row. A regulator with a cv (flow capacity) is not built yet: its sequences are "
-    "not run.",
+    "per row. A regulator with a cv (flow capacity) passes its set point while the bank "
+    "less the orifice loss at the flow is above it, and less after (a cv on a regulated "
+    "bank, or one regulator with a cv feeding two steps that move together, is not built "
+    "yet: that sequence is not run).",
     (
         Column("regulator", "str", "Name of the regulator (manifold, annular ...)."),
         Column("bank", "str", "The Banks row it draws from."),
@@ -2015,11 +2034,12 @@ REGULATORS = TableSheet(
         Column(
             "cv",
             "float",
-            "Flow coefficient Cv in US gpm/psi^0.5 (data sheet); blank: holds its set point "
-            "at any flow.",
+            "Flow coefficient Cv in US gpm/psi^0.5 (data sheet), the fully open valve as an "
+            "orifice, dp = SG (q / Cv)^2; blank: holds its set point at any flow.",
             default=None,
             valid=POS,
             open_low=True,
+            usual=CV_USUAL,
         ),
         Column("source", "str", "Where the row's data come from.", default=""),
     ),

@@ -28,10 +28,11 @@ from bopreport.workbook.sheets import ParameterValues, TableValues
 # under cells.MESSAGE_LIMIT (400 characters), so that it is never cut (a test checks)
 NOT_SIMULATED = (
     "the stack simulation is built for sequences of ram steps (their own workbooks, "
-    "surface or subsea banks), one after another or together (start = with): timelines "
-    "in results.json, on the terminal and in report 2.6; a failed step fails the "
-    "verdict. Not built: annulars, valves, connectors, a regulator cv, shared conduits "
-    "(such a sequence is not run, says so), other functions' simulated times"
+    "surface or subsea banks, regulators with a cv or none), one after another or "
+    "together (start = with): timelines in results.json, the terminal and report 2.6; a "
+    "failed step fails the verdict. Not built: annulars, valves, connectors, "
+    "shared conduits (such a sequence is not run, says so), other functions' simulated "
+    "times"
 )
 WORKBOOK_SUFFIXES = (".xlsx", ".xlsm")
 MAX_FUNCTION_WORKBOOK_BYTES = 20_000_000  # a one-function workbook is well under 1 MB
