@@ -88,6 +88,13 @@ CASES = [
         "the fluid there; with no entrained air (Fluid.entrained_air_fraction = 0) the model "
         "lets it fall below vacuum, which is not physical",
     ),
+    (
+        Finding("regulator_choked", "regulator", values={"drop": 1.8e7, "inlet": 2.0e7, "fl": 0.9}),
+        "regulator: the orifice loss of its cv reached 18.00 MPa with the bank at 20.00 MPa, "
+        "beyond the non-choked range F_L^2 (p_1 abs) with F_L = 0.9 (ISA-75.01.01): the flow "
+        "is choked there and the orifice law passes more than the valve does (the close is "
+        "then faster than the regulator allows)",
+    ),
 ]
 
 

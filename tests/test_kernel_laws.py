@@ -297,6 +297,33 @@ def test_regulator_outlet_is_a_smooth_minimum(law):
     assert reg(2e7, 1.2e7, -1e8, 1e6, eps, -q, k)[0] == pytest.approx(1.1e7 + k * q * q, rel=1e-4)
 
 
+def test_source_line_flow_solves_the_line_with_the_outlet_at_its_flow(law):
+    """The regulator passes the line's flow: Z (Q_t - Q) + loss(Q_t) = p_src(Q_t) - p_down,
+    p_src the regulator_outlet at Q_t; steady (Q_t = Q) where Q makes both sides equal."""
+    rho, mu = 854.0, 0.025
+    groups = np.array([_group(30.0, 0.0254, 4.6e-5, rho, mu)])
+    kq, Z, k = 1e9, 2e8, 1.6e11
+    reg = (1.0e7, 1.9e7, -1e8, 0.0, 1e5)
+    flow, out = law["source_line_flow"], law["regulator_outlet"]
+    q = 7e-3
+    p_down = out(*reg, q, k)[0] - law["line_loss"](q, groups, kq)[0]  # steady at q
+    Qt, slope, p, dpv = flow(q, p_down, groups, kq, Z, *reg, k)
+    assert Qt == pytest.approx(q, rel=1e-9)
+    assert p == out(*reg, Qt, k)[0] and dpv == out(*reg, Qt, k)[1]  # the outlet at Q_t
+    # the slope: loss' less the outlet's slope in the flow (both at the root)
+    assert slope == pytest.approx(
+        law["line_loss"](Qt, groups, kq)[1] - out(*reg, Qt, k)[2], rel=1e-6
+    )
+    for Q in (-5e-3, 0.0, 3e-3, 2e-2):  # off steady: the balance holds at the root
+        Qt, _, p, _ = flow(Q, p_down, groups, kq, Z, *reg, k)
+        resid = Z * (Qt - Q) + law["line_loss"](Qt, groups, kq)[0] - (p - p_down)
+        assert abs(resid) <= 1e-7 * (abs(p) + abs(p_down))
+    # no orifice (k = 0): line_flow at the outlet's pressure, the same flow
+    Qt0 = flow(3e-3, p_down, groups, kq, Z, *reg, 0.0)[0]
+    p0 = out(*reg, 0.0, 0.0)[0]
+    assert Qt0 == pytest.approx(law["line_flow"](3e-3, p0 - p_down, groups, kq, Z)[0], rel=1e-9)
+
+
 def test_the_end_of_step_criteria(law):
     """The solver's event margins from their definitions (docs/model.md section 4): the
     sign is the criterion, and each margin is the smallest of its parts (Python's min,
@@ -396,6 +423,9 @@ def _sweeps():
         yield "shear_max_ahead", (0.3 + v * 0.03, 0.3, 2e6, 0.01, 0.05)
         yield "regulator_outlet", (2e7, 2e7 + v * 1e6, -1e8, 1e6, 1e5, 0.0, 0.0)
         yield "regulator_outlet", (2e7, 2e7 + v * 1e6, -1e8, 1e6, 1e5, v * 1e-2, 2e10)
+        yield "source_line_flow", (
+            v * 1e-2, 1.5e7, groups, 1e9, 2e8, 2e7, 2e7 + v * 1e6, -1e8, 1e6, 1e5, 2e10,
+        )  # fmt: skip
         yield "margin_sealed", (0.5 + v * 1e-3, 0.5, 2e7 + v * 1e6, 2e7 - v * 5e5, 2e7)
         yield "margin_settled", (0.5 + v * 1e-3, 0.5, abs(v) * 1e-4, 1e-4, 2e7 + v * 1e4, 2e7, 1e-3)
         yield "margin_stall_speed", (v, 0.5, 0.25 + v * 0.2, v > 0, 0.5, 0.0, v * 1e-3, 1e-3)

@@ -26,7 +26,7 @@ from bopreport.hydraulics.fittings import regulator_orifice
 from bopreport.parameters import Bank, Regulator, SequenceStep, StackFunction, StackSpec
 from bopreport.simulation.model import Model
 from bopreport.simulation.segmented import SegmentedModel
-from bopreport.simulation.solver import simulate, simulate_times
+from bopreport.simulation.solver import _integrate, simulate, simulate_times
 from bopreport.studies.sequences import run_sequence
 from bopreport.workbook.validate import load_parameters, load_workbook
 from tests.conftest import make_edited
@@ -97,7 +97,8 @@ def test_the_outlet_is_the_smooth_min_of_set_point_and_bank_less_the_orifice(eva
     # the bank far above: the set point, whatever the flow
     assert reg(p_set, 5e7, -1e8, drop, eps, q, k)[0] == pytest.approx(p_set, abs=1.0)
     # k = 0 (no cv): today's regulator, bit for bit at any flow
-    assert reg(p_set, p_bank, -1e8, drop, eps, q, 0.0) == reg(p_set, p_bank, -1e8, drop, eps, 0.0, 0.0)
+    no_cv = reg(p_set, p_bank, -1e8, drop, eps, 0.0, 0.0)
+    assert reg(p_set, p_bank, -1e8, drop, eps, q, 0.0) == no_cv
     # its derivatives by central differences, through the crossover (eps of 1 % there)
     eps = 0.01 * p_set
     for pb in np.linspace(2.5e7, 3.6e7, 12):
@@ -137,7 +138,8 @@ def test_the_runs_outlet_is_the_law_at_its_own_flow_and_bank(runs):
     b = p_bank - orifice_dp_by_hand(1.0, 3.0, RHO) * q * np.abs(q)
     law = np.minimum(p_set, b)
     gap = np.abs(p_set - b)
-    tol = np.minimum(eps * eps / (4.0 * np.maximum(gap, 1.0)), 0.5 * eps) + 2e-5 * np.abs(p_bank - b)
+    smooth = np.minimum(eps * eps / (4.0 * np.maximum(gap, 1.0)), 0.5 * eps)
+    tol = smooth + 2e-5 * np.abs(p_bank - b)
     assert np.all(np.abs(p_reg - law) <= tol + 1.0)
     # mid-stroke (near steady flow, the outlet set by the bank and the orifice)
     mid = np.argmin(np.abs(r.series["x"] - 0.25))
@@ -150,6 +152,16 @@ def test_a_huge_cv_is_no_cv(runs):
     # 125 gpm through Cv 1e6: SG (1.25e-4)^2 psi, 1e-8 psi, nothing the close can see
     assert runs[1e6].closing_time == pytest.approx(runs[None].closing_time, rel=1e-6)
     assert runs[1e6].seal_time == pytest.approx(runs[None].seal_time, rel=1e-6)
+
+
+def test_a_choked_orifice_is_a_warning(runs):
+    """Where the orifice sets the outlet and its loss passes F_L^2 of the bank's absolute
+    pressure (ISA-75.01.01's choked limit, F_L 0.9), the run says so; cv 3 stays below."""
+    assert not [f for f in runs[3.0].findings if f.code == "regulator_choked"]
+    (f,) = [
+        f for f in simulate(on_bank(1.0), "scenario_1").findings if f.code == "regulator_choked"
+    ]
+    assert f.values["drop"] > 0.81 * (f.values["inlet"] + 101325.0)
 
 
 def test_a_small_cv_closes_later(runs):
@@ -205,11 +217,8 @@ def test_jacobian_without_a_supply_line_along_a_run():
     params = on_bank(3.0, dataclasses.replace(simple_case(), supply=accumulator_supply()))
     model = Model(params, "scenario_1")
     assert model.la is None
-    r = simulate(params, "scenario_1")
-    from bopreport.simulation.solver import _integrate
-
-    run = _integrate(params, "scenario_1", None, False, False)
-    t = np.linspace(0.02, 0.95 * r.closing_time, 9)
+    run = _integrate(params, "scenario_1", None, False, False)  # its dense solution
+    t = np.linspace(0.02, 0.95 * run.closing_time, 9)
     Y = run._evaluate(t)
     for i, ti in enumerate(t):
         _assert_jacobian(model, [Y[:, i]], times=(ti,))
@@ -297,7 +306,7 @@ def test_one_regulator_with_a_cv_for_two_steps_that_move_together_is_not_built(r
     assert seq.outcome == "NOT RUN" and "not built yet" in seq.message
     assert "step '2'" in seq.message and "same regulator 'manifold'" in seq.message
     # each on its own Regulators row: built
-    own = shared + [Regulator("second", "surface", SET_POINT, cv=2.0)]
+    own = [*shared, Regulator("second", "surface", SET_POINT, cv=2.0)]
     spec = _stack(own, [("bsr", "manifold"), ("csr", "second")], together)
     assert run_sequence(spec, "s", lambda f: ram).outcome != "NOT RUN"
 
@@ -315,3 +324,8 @@ def test_the_supply_sheets_regulator_cv_is_read_and_needs_a_bank(tmp_path):
     bank = {"supply_mode": "accumulator", "bottle_volume": (10, "gal"), "bottle_count": 12}
     path = make_edited(tmp_path, {"Supply": bank}, fn=add(3.0), name="bank.xlsx")
     assert load_parameters(path).parameters.supply.regulator_cv == 3.0
+    # a cv no BOP control regulator has (a 10 in valve's): read, with a usual-range warning
+    path = make_edited(tmp_path, {"Supply": bank}, fn=add(500.0), name="huge.xlsx")
+    loaded = load_parameters(path)
+    assert loaded.parameters.supply.regulator_cv == 500.0
+    assert any("regulator_cv" in i.message for i in loaded.warnings)

@@ -54,6 +54,10 @@ REGULATOR_ORIFICE = Correlation(
     (),
     "turbulent, non-choked liquid flow through the fully open valve",
 )
+# the liquid pressure recovery factor of the choked-flow limit F_L^2 (p_1 - F_F p_v)
+# (ISA-75.01.01 / IEC 60534-2-1): 0.9, fluids' default (a globe valve's order; the
+# regulator's own is on no sheet); F_F p_v of a control fluid (kPa) is left out
+CHOKE_FL = 0.9
 
 
 def regulator_orifice(cv: float | None, density: float) -> tuple[float, float]:

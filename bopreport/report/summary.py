@@ -177,6 +177,8 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
     regulator = fmt_pressure(p.supply.regulator_pressure)
     if p.supply.regulator_drop:
         regulator += f", needing {fmt_p(p.supply.regulator_drop)} above it"
+    if p.supply.regulator_cv is not None:  # docs/model.md section 2, the regulator
+        regulator += f", Cv {p.supply.regulator_cv:g} US gpm/psi^0.5 (droops with flow)"
     temp = f"{fmt_sig(p.fluid.temperature - 273.15, 3)} {CELSIUS}"
     rows = [
         Condition("Function", text_or_dash(proj.function)),

@@ -16,6 +16,7 @@ import numpy as np
 from bopreport.constants import P_ATM, PSI
 from bopreport.hydraulics.aeration import CAVITATION_PRESSURE, compliance_integral
 from bopreport.hydraulics.drag import HAIDER_LEVENSPIEL, drag_reynolds
+from bopreport.hydraulics.fittings import CHOKE_FL
 from bopreport.hydraulics.friction import COLEBROOK, LAMINAR_RE
 from bopreport.simulation.findings import Finding
 from bopreport.simulation.model import SEAL_FRICTION, Model
@@ -244,7 +245,8 @@ def cavitation_warnings(m: Model, t: np.ndarray, series: dict) -> list[Finding]:
 def range_warnings(m: Model, series: dict) -> list[Finding]:
     """Inputs of the run outside a correlation's range, and other limits of the model."""
     lines = _line_ranges(m, series)
-    return lines + _drag_range(m, series) + _bank_limits(m, series) + _lugre_range(m)
+    bank = _bank_limits(m, series) + _regulator_range(m, series)
+    return lines + _drag_range(m, series) + bank + _lugre_range(m)
 
 
 def _line_ranges(m: Model, series: dict) -> list[Finding]:
@@ -298,6 +300,24 @@ def _bank_limits(m: Model, series: dict) -> list[Finding]:
         values = {"lowest": pmin, "minimum_operating": mop}
         out.append(Finding("bank_below_mop", where="accumulator bank", values=values))
     return out
+
+
+def _regulator_range(m: Model, series: dict) -> list[Finding]:
+    """The regulator's orifice law beyond its non-choked range: where the bank less the
+    drop and the orifice loss set the outlet (below the set point), a loss k q^2 above
+    F_L^2 of the bank's absolute pressure is choked, cavitating flow (ISA-75.01.01), which
+    the law passes more of than the valve does."""
+    if not m.reg_k or m.bank is None:
+        return []
+    q, p_bank = series["Q_supply"], series["p_bank"]
+    dp = m.reg_k * q * np.abs(q)
+    open_ = p_bank - m.reg_drop - dp < m.p_set
+    ratio = np.where(open_, dp / (CHOKE_FL * CHOKE_FL * (p_bank + P_ATM)), 0.0)
+    i = int(np.argmax(ratio))
+    if not ratio[i] > 1.0:
+        return []
+    values = {"drop": float(dp[i]), "inlet": float(p_bank[i]), "fl": CHOKE_FL}
+    return [Finding("regulator_choked", where="regulator", values=values)]
 
 
 def _lugre_range(m: Model) -> list[Finding]:

@@ -26,6 +26,7 @@ FindingCode = Literal[
     "bank_emptied",
     "bank_below_mop",
     "lugre_deflection",
+    "regulator_choked",
     "seal_assumed",
     "operator_peak",
 ]

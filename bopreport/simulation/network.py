@@ -10,8 +10,11 @@ whole account in its ``V_src`` slot, whose derivative is the sum of the supply f
 of all members on that bank (each member's regulator then sees the bank as all of them
 draw it down). Nothing else couples them: the stack workbook names no shared conduit,
 so each function's circuit is its own workbook's (a shared conduit's loss at the
-summed flow is not modelled; docs/model.md says so). Members on a regulated bank (an
-ideal source) do not interact at all.
+summed flow is not modelled; docs/model.md says so). A member's regulator with a flow
+capacity (Supply.regulator_cv) throttles that member's own flow: one physical regulator
+feeding two members would pass their summed flow, which this run does not model (the
+stack's sequences refuse it, studies.sequences). Members on a regulated bank (an ideal
+source) do not interact at all.
 
 A member is commanded at its own time: it joins the coupled state then, from its start
 state on the bank as it is at that moment, and its model's clock runs from its

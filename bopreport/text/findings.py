@@ -153,6 +153,16 @@ def _lugre(f: Finding, d: Display | None) -> str:
     )
 
 
+def _regulator_choked(f: Finding, d: Display | None) -> str:
+    v = f.values
+    return (
+        f"regulator: the orifice loss of its cv reached {_mpa(v['drop'], d)} with the bank at "
+        f"{_mpa(v['inlet'], d)}, beyond the non-choked range F_L^2 (p_1 abs) with F_L = "
+        f"{v['fl']:g} (ISA-75.01.01): the flow is choked there and the orifice law passes "
+        "more than the valve does (the close is then faster than the regulator allows)"
+    )
+
+
 def _psi_or(pa: float, d: Display | None) -> str:
     """A pressure as results.json's compliance sentences give it (``1,350 psi``), or in
     the user's unit (4 figures)."""
@@ -235,6 +245,7 @@ SENTENCES: dict[str, Formatter] = {
     "bank_emptied": _bank_emptied,
     "bank_below_mop": _bank_below_mop,
     "lugre_deflection": _lugre,
+    "regulator_choked": _regulator_choked,
     "seal_assumed": _seal_assumed,
     "operator_peak": _operator_peak,
 }
