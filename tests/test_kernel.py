@@ -36,6 +36,16 @@ CASES = {
         with_(thesis_case(), supply=accumulator_supply(gas_model="real_adiabatic")),
         "scenario_1",
     ),
+    # the regulator's flow capacity: the supply line's flow solved with the outlet at it
+    # (scalar.source_line_flow), the bank less the orifice below the set point mid-stroke
+    "bank, regulator cv": (
+        with_(thesis_case(), supply=with_(accumulator_supply(), regulator_cv=3.0)),
+        "scenario_1",
+    ),
+    "bank, regulator cv, opening": (
+        with_(thesis_case(), supply=with_(accumulator_supply(), regulator_cv=3.0)),
+        "opening",
+    ),
 }
 
 

@@ -26,7 +26,7 @@ from bopreport.hydraulics.fittings import regulator_orifice
 from bopreport.parameters import Bank, Regulator, SequenceStep, StackFunction, StackSpec
 from bopreport.simulation.model import Model
 from bopreport.simulation.segmented import SegmentedModel
-from bopreport.simulation.solver import _integrate, simulate, simulate_times
+from bopreport.simulation.solver import _integrate, simulate
 from bopreport.studies.sequences import run_sequence
 from bopreport.workbook.validate import load_parameters, load_workbook
 from tests.conftest import make_edited
@@ -225,25 +225,9 @@ def test_jacobian_without_a_supply_line_along_a_run():
 
 
 # --------------------------------------------------------------- (f) both evaluators
-@pytest.mark.parametrize("name", ["supply line, close", "supply line, open"])
-def test_the_kernel_gives_the_python_models_times_and_derivatives(name):
-    pytest.importorskip("numba")
-    from bopreport.simulation import kernel
-
-    params, scenario = JAC_CASES[name]
-    m = Model(params, scenario)
-    rhs, jac = kernel.compiled_functions(m)
-    rng = np.random.default_rng(14)
-    for _ in range(50):
-        y = m.y0 + 0.3 * rng.normal(size=m.n) * m.scales()
-        t = rng.uniform(0.0, 2.0)
-        np.testing.assert_allclose(rhs(t, y), m.rhs(t, y), rtol=1e-12, atol=0.0)
-        J_ref = m.jac(t, y)
-        np.testing.assert_allclose(jac(t, y), J_ref, rtol=1e-12, atol=1e-12 * np.abs(J_ref).max())
-    ref = simulate(params, scenario)
-    got = simulate_times(params, scenario, kernel=True)
-    assert got.termination == ref.termination
-    assert math.isclose(got.closing_time, ref.closing_time, rel_tol=1e-9)
+# The compiled kernel against the Python model with a cv (derivatives to 1e-12, closing
+# times to 1e-9): tests/test_kernel.py's cases "bank, regulator cv" (close and opening),
+# in that kernel-marked module, which compiles the kernel once for all its cases.
 
 
 # ------------------------------------------------------------------- (g) the sequences
