@@ -381,8 +381,9 @@ class Model:
         """What the first line sees at state s: the source pressure and its derivative in
         V_src (at no flow), and :meth:`regulator` (the outlet at the line's flow)."""
         reg = self.regulator(s[self.iVs])
-        if reg is not None:  # the first line solves with the outlet at its flow
-            return self.source_outlet(s[self.iVs], 0.0)[0], 0.0, reg
+        if reg is not None:  # the first line solves with the outlet at its flow (this
+            # static outlet is what the lines read for nothing else: for the record)
+            return regulator_outlet(*reg[:5], 0.0, reg[5])[0], 0.0, reg
         if self.bank is None:
             return self.p_set, 0.0, None
         p, dp = self.source_pressure(s[self.iVs])
