@@ -51,7 +51,15 @@ from bopreport.report.sections import (
     ScenarioRow,
     SignOff,
 )
-from bopreport.report.stack import FunctionTable, SequenceTable, function_table, sequence_tables
+from bopreport.report.stack import (
+    FunctionTable,
+    SequenceTable,
+    StackPage,
+    function_table,
+    is_stack,
+    sequence_tables,
+    stack_page,
+)
 from bopreport.text.warnings import user_text
 
 if TYPE_CHECKING:
@@ -152,6 +160,7 @@ class ReportContext:
     schematic_uri: str = ""
     operator: str = ""
     operator_class: str = ""
+    operator_brief: str = ""  # a stack's page 1: the statement without the surge's account
     required_volume_note: str = ""  # what "Required volume" is
     # what each figure answers (report.labels)
     limit_sources: tuple[CheckRow, ...] = ()
@@ -163,6 +172,11 @@ class ReportContext:
     sequences: tuple[SequenceTable, ...] = ()
     # the stack's functions, 30 CFR 250.731(a)(4)/(5) (section 2.7; a Functions sheet)
     functions: FunctionTable | None = None
+    # page 1 of a stack (report.stack.is_stack): every function and sequence in one
+    # table, and the conditions that need attention (flagged); the simulated function's
+    # other conditions and its answers then open section 1.2. None: the one-function page
+    stack: StackPage | None = None
+    attention: tuple[summary.Condition, ...] = ()
 
     @property
     def figure_keys(self) -> tuple[str, ...]:
@@ -296,6 +310,14 @@ def _build_context(build: BuildResult) -> ReportContext:
     named = (proj.project_name or proj.bop_id,) if doc else (proj.project_name, proj.bop_id)
     header_left = " \u00b7 ".join(x for x in named if x)
     title = f"Ram BOP closing-time calculation: {proj.project_name} {proj.bop_id}".strip()
+    # a stack's page 1 is its table; the flagged conditions stay beside it (every
+    # warning on page 1), the simulated function's others move to section 1.2
+    stack = stack_page(build) if is_stack(build) else None
+    conditions = summary.conditions(build, sequences=stack is None)
+    attention: tuple[summary.Condition, ...] = ()
+    if stack is not None:
+        attention = tuple(x for x in conditions if x.css == "fail")
+        conditions = tuple(x for x in conditions if x.css != "fail")
     return ReportContext(
         doc=DocumentMeta(
             # the document number leads the PDF's title (the metadata a document register reads)
@@ -364,7 +386,7 @@ def _build_context(build: BuildResult) -> ReportContext:
         else unc.section(build.uncertainty, 1 + figure_count),
         quantile_cells=tuple(unc.quantile_cell(build.uncertainty, c) for c in build.checks),
         measurements=_measurements(build, 1 + figure_count),
-        conditions=summary.conditions(build),
+        conditions=conditions,
         answers=tuple(
             _noted(row, by_title.get(row.title, ""), notes)
             for row in summary.answer_rows(
@@ -375,6 +397,7 @@ def _build_context(build: BuildResult) -> ReportContext:
         schematic_uri=schematic.circuit_uri(p),
         operator=operator,
         operator_class=operator_css,
+        operator_brief=_operator_brief(build, operator) if stack is not None else "",
         required_volume_note=summary.required_volume_note(build),
         limit_sources=labels.limit_sources(checks),
         seal_floor_note=labels.seal_floor_note(build),
@@ -383,7 +406,16 @@ def _build_context(build: BuildResult) -> ReportContext:
         sizing_scope=labels.sizing_scope(build),
         sequences=sequences,
         functions=function_table(build.functions),
+        stack=stack,
+        attention=attention,
     )
+
+
+def _operator_brief(build: BuildResult, full: str) -> str:
+    """The operator-pressure statement for a stack's page 1: without the surge's account,
+    which section 1.2 gives in full."""
+    brief, _ = summary.operator_text(build.operator_pressure, detail=False)
+    return brief if brief == full else f"{brief} Section 1.2 explains the surge."
 
 
 def _test_record(build: BuildResult) -> meas.TestRecord:

@@ -371,6 +371,25 @@ def fmt_volume(m3: float) -> str:
     return f"{litres} L ({gal} gal)" if beside else f"{litres} L"
 
 
+def volume_unit() -> str:
+    """The unit :func:`fmt_volume` gives a volume in, for a column headed with it: ``gal``."""
+    return "gal" if prefs().volume == "gal" else "L"
+
+
+def fmt_volume_number(m3: float) -> str:
+    """A volume in :func:`volume_unit` without the unit, for a column headed with it:
+    ``9.33`` (the figures of :func:`fmt_volume`)."""
+    if not math.isfinite(m3):
+        raise ValueError(f"cannot format {m3!r} as a volume")
+    return fmt_sig(m3 / US_GAL, 3) if volume_unit() == "gal" else fmt_sig(m3 * 1.0e3, 3)
+
+
+def fmt_seconds(seconds: float) -> str:
+    """A time in s without the unit, for a column headed [s]: ``7.18`` (the figures of
+    :func:`fmt_time`)."""
+    return fmt_time(seconds).removesuffix(" s")
+
+
 def fmt_flow(m3_s: float) -> str:
     """A flow in L/min, or US gpm for a report in oilfield units (L/min beside it on the
     command line), 3 significant figures."""

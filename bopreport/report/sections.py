@@ -8,6 +8,7 @@ strings, booleans and tuples; :mod:`bopreport.report.context` assembles them.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -153,6 +154,17 @@ def _evidence(c: Check) -> tuple[str, str]:
         # unsourced) evidence is now primary, on their name (compliance.limits.confirmed_row)
         return c.wording or "not known", f"primary: read by {c.confirmed_by}"
     return c.wording or "not known", _EVIDENCE.get(c.evidence, c.evidence)
+
+
+def governing_check(checks: Sequence[Check]) -> Check | None:
+    """The tightest of a function's checks: the strictest failing limit (the one the stall
+    statement and the search quote), else the smallest margin; None without checks."""
+    if not checks:
+        return None
+    failing = [c for c in checks if not c.passed]
+    if failing:
+        return min(failing, key=lambda k: (k.limit, k.margin or 0.0))
+    return min(checks, key=lambda k: (k.margin or 0.0, k.limit))
 
 
 def check_row(c: Check) -> CheckRow:

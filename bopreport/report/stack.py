@@ -6,11 +6,38 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from bopreport.outcome.stack import FunctionRow, MinimumBank, SequenceResult, SequenceStepResult
+from bopreport.outcome.stack import (
+    FunctionCheck,
+    FunctionRow,
+    MinimumBank,
+    SequenceResult,
+    SequenceStepResult,
+)
 from bopreport.report.figures import timeline_caption, timelined
-from bopreport.report.format import DASH, fmt_p, fmt_volume, or_dash, simulated_name
-from bopreport.report.sections import FigureRef
+from bopreport.report.format import (
+    DASH,
+    SECONDARY_MARK,
+    fmt_limit,
+    fmt_p,
+    fmt_seconds,
+    fmt_time,
+    fmt_volume,
+    fmt_volume_number,
+    or_dash,
+    simulated_name,
+    volume_unit,
+)
+from bopreport.report.sections import FigureRef, governing_check
+
+if TYPE_CHECKING:
+    from bopreport.outcome import BuildResult, Check
+
+# what a sequence that ran to its end reached, and why it is not called a PASS (the
+# terminal, page 1 and section 2.6 say the same)
+REACHED_END = "every step reached its end (closes sealed, opens fully open)"
+NO_SEQUENCE_LIMIT = "no limit names this sequence"
 
 
 def _t(seconds: float | None) -> str:
@@ -52,10 +79,7 @@ def sequence_summary(seq: SequenceResult) -> str:
         for b in seq.banks
     )
     if seq.outcome == "PASS":
-        return (
-            f"every step reached its end (closes sealed, opens fully open) in "
-            f"{_t(seq.total_time_s)}; {banks}; no limit names this sequence"
-        )
+        return f"{REACHED_END} in {_t(seq.total_time_s)}; {banks}; {NO_SEQUENCE_LIMIT}"
     return f"FAIL at step {seq.first_failed_step}: {seq.message}; {banks}"
 
 
@@ -265,3 +289,184 @@ def function_table(rows: Sequence[FunctionRow]) -> FunctionTable | None:
     masp = rows[0]
     notes.append(f"MASP used: {fmt_p(masp.masp_pa)}, {masp.masp_basis}.")
     return FunctionTable(FUNCTION_HEADER, tuple(cells), tuple(classes), tuple(notes))
+
+
+# ------------------------------------------------------------------ page 1 of a stack
+
+
+def is_stack(build: BuildResult) -> bool:
+    """A workbook that describes a stack (Banks, Regulators or Sequences rows), or whose
+    build ran sequences: its page 1 is the stack's table (:func:`stack_page`). A
+    Functions sheet alone (a bank's functions for its sizing) leaves the one-function page."""
+    return build.parameters.stack is not None or bool(build.sequences)
+
+
+@dataclass(frozen=True)
+class StackFunctionLine:
+    """One function on a stack's page 1: times [s] and volumes as numbers in the units
+    the header names, the governing limit with its source, and the result."""
+
+    name: str
+    kind: str
+    close: str
+    seal: str
+    open: str
+    close_volume: str
+    open_volume: str
+    limit: str
+    result: str  # "PASS" | "FAIL" | "not checked"
+    result_class: str  # "pass" | "fail" | "info"
+
+
+@dataclass(frozen=True)
+class StackSequenceLine:
+    """One sequence on a stack's page 1: its steps, total time [s] and what it reached."""
+
+    name: str
+    steps: str
+    total: str
+    result: str  # the words of sequence_summary, without the banks (section 2.6 has them)
+    result_class: str  # "" (ran to its end: no limit names it) | "fail"
+
+
+@dataclass(frozen=True)
+class StackPage:
+    """Page 1 of a stack: every function, then every sequence, in one table."""
+
+    function_header: tuple[str, ...]
+    functions: tuple[StackFunctionLine, ...]
+    sequence_header: tuple[str, ...]
+    sequences: tuple[StackSequenceLine, ...]
+    notes: tuple[str, ...]
+
+
+NOT_CHECKED = "not checked"
+
+
+def _source_id(source: str) -> str:
+    """The document a stack check's source names: its words before the first colon
+    (compliance.regulatory writes them 'API Std 53: what it says; where restated')."""
+    return source.split(":", 1)[0].strip()
+
+
+def _stack_check_limit(checks: Sequence[FunctionCheck]) -> tuple[str, bool]:
+    """(the governing limit with its source, from a secondary source) of a function's
+    own checks: the strictest failing one, else the applied one nearest its limit, else
+    the first with a limit; a dash without one."""
+    failing = [c for c in checks if c.passed is False and c.limit_s is not None]
+    applied = [c for c in checks if c.passed is True and c.limit_s is not None]
+    known = [c for c in checks if c.limit_s is not None]
+    if failing:
+        c = min(failing, key=lambda k: k.limit_s or 0.0)
+    elif applied:
+        c = min(applied, key=lambda k: (k.limit_s - (k.value_s or 0.0)) / (k.limit_s or 1.0))
+    elif known:
+        c = known[0]
+    else:
+        return DASH, False
+    secondary = c.evidence != "primary"
+    mark = f" {SECONDARY_MARK}" if secondary else ""
+    return f"{fmt_time(c.limit_s or 0.0)}{mark} ({_source_id(c.source)})", secondary
+
+
+def _scenario_check_limit(checks: Sequence[Check]) -> tuple[str, bool]:
+    """(the governing limit with its standard and edition, from a secondary source) of
+    the simulated function's scenario checks (page 1's answers table quotes the same)."""
+    c = governing_check(checks)
+    if c is None:
+        return DASH, False
+    mark = f" {SECONDARY_MARK}" if c.secondary_source else ""
+    edition = c.edition.split(",")[0].strip()
+    return f"{fmt_limit(c.limit)}{mark} ({c.standard} {edition})", c.secondary_source
+
+
+def _result(passed: Sequence[bool | None]) -> tuple[str, str]:
+    """(word, css) of a function's checks: FAIL when one fails, PASS when one passes and
+    none fails, not checked when none was applied (or there are none)."""
+    if False in passed:
+        return "FAIL", "fail"
+    if True in passed:
+        return "PASS", "pass"
+    return NOT_CHECKED, "info"
+
+
+def _function_line(
+    row: FunctionRow, scenario_checks: Sequence[Check]
+) -> tuple[StackFunctionLine, bool]:
+    """A function's page-1 line; the simulated function's limit and result are its
+    scenarios' checks (the verdict's) with its own."""
+    own = tuple(scenario_checks) if row.simulated else ()
+    limit, secondary = _scenario_check_limit(own) if own else _stack_check_limit(row.checks)
+    word, css = _result([c.passed for c in own] + [c.passed for c in row.checks])
+    line = StackFunctionLine(
+        name=simulated_name(row.id, row.simulated),
+        kind=row.kind + (f" x{row.count}" if row.count != 1 else ""),
+        close=or_dash(row.closing_time_s, fmt_seconds),
+        seal=or_dash(row.seal_time_s, fmt_seconds),
+        open=or_dash(row.opening_time_s, fmt_seconds),
+        close_volume=or_dash(row.close_volume_m3, fmt_volume_number),
+        open_volume=or_dash(row.open_volume_m3, fmt_volume_number),
+        limit=limit,
+        result=word,
+        result_class=css,
+    )
+    return line, secondary
+
+
+def sequence_result(seq: SequenceResult) -> tuple[str, str]:
+    """(words, css) of a sequence on page 1: :func:`sequence_summary`'s words without
+    the banks' pressures. One that ran to its end is not called a PASS: no limit names
+    a sequence."""
+    if seq.outcome == "NOT RUN":
+        return f"NOT RUN: {seq.message}", "fail"
+    if seq.outcome == "PASS":
+        return f"{REACHED_END}; {NO_SEQUENCE_LIMIT}", ""
+    return f"FAIL at step {seq.first_failed_step}: {seq.message}", "fail"
+
+
+def stack_page(build: BuildResult) -> StackPage:
+    """Page 1's table of a stack: a line per Functions row (functions[]), then a line
+    per sequence (sequences[]); call inside ``user_units`` (the workbook's units)."""
+    lines, secondary = [], False
+    for row in build.functions:
+        line, marked = _function_line(row, build.checks)
+        lines.append(line)
+        secondary = secondary or marked
+    spec = build.parameters.stack
+    counts: dict[str, int] = {}
+    for step in spec.sequences if spec is not None else ():
+        counts[step.sequence] = counts.get(step.sequence, 0) + 1
+    sequences = []
+    for seq in build.sequences:
+        words, css = sequence_result(seq)
+        steps = counts.get(seq.id, len(seq.steps))
+        sequences.append(
+            StackSequenceLine(
+                seq.id, str(steps), or_dash(seq.total_time_s, fmt_seconds), words, css
+            )
+        )
+    unit = volume_unit()
+    dagger = f" {SECONDARY_MARK} Limit not read in the standard's own text." if secondary else ""
+    notes = (
+        "Times from each function's command: the simulated function's from section 1.2, "
+        "the others' from the sequence steps of section 2.6; a dash: not simulated (section "
+        "2.7 says why). Limit and result: the simulated function's checks (section 1.1), the "
+        f"others' own (section 2.7). Total: a sequence's first command to its end.{dagger}",
+    )
+    return StackPage(
+        function_header=(
+            "Function",
+            "Kind",
+            "Close [s]",
+            "Seal [s]",
+            "Open [s]",
+            f"Close volume [{unit}]",
+            f"Open volume [{unit}]",
+            "Limit (source)",
+            "Result",
+        ),
+        functions=tuple(lines),
+        sequence_header=("Sequence", "Steps", "Total [s]", "Result"),
+        sequences=tuple(sequences),
+        notes=notes,
+    )

@@ -31,6 +31,7 @@ from bopreport.report.format import (
     text_or_dash,
 )
 from bopreport.report.labels import assumed_seal_terms
+from bopreport.report.sections import governing_check
 from bopreport.report.stack import sequence_summary
 from bopreport.report.standards import limit_confirmations
 
@@ -163,8 +164,9 @@ def _operator(p: Parameters, op: OperatorPressureCheck | None) -> str:
     return text
 
 
-def conditions(build: BuildResult) -> tuple[Condition, ...]:
-    """What the verdict holds under, one line each."""
+def conditions(build: BuildResult, sequences: bool = True) -> tuple[Condition, ...]:
+    """What the verdict holds under, one line each; with ``sequences``, a line per
+    sequence too (a stack's page 1 gives them in its table instead: report.stack)."""
     p = build.parameters
     proj = p.project
     pipe, pipe_css = _pipe(p)
@@ -245,7 +247,7 @@ def conditions(build: BuildResult) -> tuple[Condition, ...]:
             sequence_summary(seq),
             "" if seq.outcome == "PASS" else "fail",
         )
-        for seq in build.sequences
+        for seq in (build.sequences if sequences else ())
     ]
     return tuple(rows)
 
@@ -297,13 +299,9 @@ def _calibration(p: Parameters) -> str:
 def _governing(checks: list[Check]) -> tuple[str, str, str]:
     """(limit, margin, css) of the scenario's tightest check: the strictest failing limit
     (the same one the stall statement and the search quote), else the smallest margin."""
-    if not checks:
+    c = governing_check(checks)
+    if c is None:
         return DASH, DASH, ""
-    failing = [c for c in checks if not c.passed]
-    if failing:
-        c = min(failing, key=lambda k: (k.limit, k.margin or 0.0))
-    else:
-        c = min(checks, key=lambda k: (k.margin or 0.0, k.limit))
     margin = DASH if c.margin is None else fmt_percent(c.margin)
     return fmt_limit(c.limit), margin, "pass" if c.passed else "fail"
 
@@ -363,13 +361,15 @@ def revisions(build: BuildResult, date: str) -> tuple[RevisionRow, ...]:
     return tuple(rows)
 
 
-def operator_text(op: OperatorPressureCheck | None) -> tuple[str, str]:
+def operator_text(op: OperatorPressureCheck | None, detail: bool = True) -> tuple[str, str]:
     """(statement, css) of the peak chamber pressure against the operator rating; a blank
-    rating is not checked (compliance.operator: no standard gives one to assume)."""
+    rating is not checked (compliance.operator: no standard gives one to assume).
+    ``detail`` False: without the explanation of the end-of-stroke surge (a stack's
+    page 1; section 1.2 gives it), the face pressure only where it is above the rating."""
     if op is None:
         return "", ""
     surge = ""
-    if op.closing_time is not None and op.peak_time >= op.closing_time:
+    if detail and op.closing_time is not None and op.peak_time >= op.closing_time:
         surge = (
             f" The peak comes {fmt_sig(op.peak_time - op.closing_time, 2)} s after the rams meet: "
             "the close line's fluid, still moving, is stopped by the ram at its end stop and "
@@ -383,7 +383,8 @@ def operator_text(op: OperatorPressureCheck | None) -> tuple[str, str]:
         f"Peak close-chamber pressure {fmt_pressure(op.peak_pressure)}{sea} "
         f"({scenario_title(op.scenario)}, t = {fmt_time(op.peak_time)})"
     )
-    if op.face_peak_pressure is not None and op.face_peak_time is not None:
+    face = detail or op.face_above_rating
+    if face and op.face_peak_pressure is not None and op.face_peak_time is not None:
         # the force figures include it (simulation.model.face_pressures): say it here too
         surge += (
             f" At the piston face the end-stop water hammer reaches "
