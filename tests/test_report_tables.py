@@ -132,7 +132,12 @@ def _wide_workbook(folder: Path) -> Path:
     return out
 
 
-@pytest.fixture(scope="module", params=(*EXAMPLES, WIDE))
+# a stack (Banks, Regulators and Sequences sheets): page 1 is its table of every function
+# and sequence (report.stack.stack_page)
+STACK = "subsea_stack_15k"
+
+
+@pytest.fixture(scope="module", params=(*EXAMPLES, WIDE, STACK))
 def laid_out(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Any:
     from bopreport import pipeline, report
     from bopreport.report.render import render_html
@@ -191,6 +196,27 @@ def test_the_wide_workbook_has_the_many_column_functions_table(laid_out: Any) ->
         pytest.skip("the filled workbook only")
     functions = next(sh for sh in context.inputs if sh.name == "Functions")
     assert max(len(t.header) for t in functions.tables) > 10
+
+
+def test_the_stack_table_is_on_page_one_and_measured(laid_out: Any) -> None:
+    """The stack's page-1 table is laid out on page 1, one row per function and per
+    sequence and a header row for each, every cell of it measured above."""
+    from weasyprint.formatting_structure import boxes
+
+    name, context, document = laid_out
+    if name != STACK:
+        assert context.stack is None
+        return
+    rows = [
+        box
+        for n, page in enumerate(document.pages, 1)
+        for box in _walk(page._page_box)
+        if isinstance(box, boxes.TableRowBox)
+        and "stack" in (box.element.getparent().getparent().get("class") or "").split()
+        and n == 1
+    ]
+    assert len(rows) == len(context.stack.functions) + len(context.stack.sequences) + 2
+    assert not [p for p in table_problems(document) if p.startswith("p1 ")]
 
 
 # ------------------------------------------------------------------ the check itself

@@ -423,9 +423,15 @@ def test_the_build_writes_the_sections_and_the_report_table(eds):
     (table,) = build_context(build).sequences
     assert table.summary.startswith("every step reached its end") and len(table.rows) == 3
     assert [r[-1] for r in table.rows] == ["sealed", "sealed", "opened"]
-    page_one = {c.label: c for c in build_context(build).conditions}
-    assert page_one["Sequence eds"].value == table.summary  # one sentence, both places
-    assert "the sequences below draw on the Banks sheet" in page_one["Supply"].value
+    context = build_context(build)
+    # page 1's table says what the sequence reached in the words of section 2.6's
+    # sentence (without the banks' pressures, which 2.6 gives), once: not as a condition
+    (line,) = context.stack.sequences
+    assert line.name == "eds" and table.summary.startswith(line.result.split(";")[0])
+    assert "no limit names this sequence" in line.result and "PASS" not in line.result
+    conditions = {c.label: c for c in (*context.conditions, *context.attention)}
+    assert "Sequence eds" not in conditions
+    assert "the sequences below draw on the Banks sheet" in conditions["Supply"].value
     assert [r[1] for r in table.rows] == ["bsr", "csr", "bsr"] and table.notes == ()
 
 
