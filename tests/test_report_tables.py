@@ -66,7 +66,12 @@ def table_problems(document: Any) -> list[str]:
             whole = "".join(t.text for t in texts)[:60]
             if x1 > right + TOL:
                 found.append(f"p{n} cell past the margin ({x1:.1f} > {right:.1f} px): {whole!r}")
-            for t in texts:
+            # a cell that cuts its text with an ellipsis by design (the running header's
+            # left cell, report.css) holds a line longer than itself, clipped
+            clipped = (
+                cell.style["overflow"] == "hidden" and cell.style["text_overflow"] == "ellipsis"
+            )
+            for t in texts if not clipped else ():
                 if t.position_x < x0 - TOL or t.position_x + t.width > x1 + TOL:
                     found.append(
                         f"p{n} text past its cell ({t.position_x:.1f} + {t.width:.1f} px "
@@ -207,14 +212,12 @@ def test_the_stack_table_is_on_page_one_and_measured(laid_out: Any) -> None:
     if name != STACK:
         assert context.stack is None
         return
-    rows = [
+    tables = [
         box
-        for n, page in enumerate(document.pages, 1)
-        for box in _walk(page._page_box)
-        if isinstance(box, boxes.TableRowBox)
-        and "stack" in (box.element.getparent().getparent().get("class") or "").split()
-        and n == 1
+        for box in _walk(document.pages[0]._page_box)
+        if isinstance(box, boxes.TableBox) and "stack" in (box.element.get("class") or "").split()
     ]
+    rows = [r for t in tables for r in _walk(t) if isinstance(r, boxes.TableRowBox)]
     assert len(rows) == len(context.stack.functions) + len(context.stack.sequences) + 2
     assert not [p for p in table_problems(document) if p.startswith("p1 ")]
 
@@ -257,5 +260,17 @@ def test_the_check_passes_a_header_broken_between_words() -> None:
     html = _page(
         '<table style="table-layout: fixed; width: 60mm"><tr>'
         '<th style="width: 16mm">Bottles needed</th><th>x</th></tr></table>'
+    )
+    assert table_problems(_render(html)) == []
+
+
+def test_the_check_passes_a_cell_that_cuts_its_text_with_an_ellipsis() -> None:
+    """The running header's left cell clips a long project name by design (report.css):
+    not a text past its cell."""
+    html = _page(
+        '<table style="table-layout: fixed; width: 60mm"><tr>'
+        '<td style="width: 10mm; white-space: nowrap; overflow: hidden; '
+        'text-overflow: ellipsis">a project name far longer than its cell</td>'
+        "<td>x</td></tr></table>"
     )
     assert table_problems(_render(html)) == []
