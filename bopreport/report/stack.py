@@ -89,9 +89,13 @@ def sequence_summary(seq: SequenceResult) -> str:
     )
     if seq.outcome == "PASS":
         return f"{REACHED_END} in {_t(seq.total_time_s)}; {banks}; {NO_SEQUENCE_LIMIT}"
+    return f"FAIL at step {seq.first_failed_step}: {_failure(seq)}; {banks}"
+
+
+def _failure(seq: SequenceResult) -> str:
+    """Why a sequence failed, its first failed step's outcome in the report's units."""
     failed = next((s for s in seq.steps if s.step == seq.first_failed_step), None)
-    why = seq.message if failed is None else step_failure(failed, prefs())
-    return f"FAIL at step {seq.first_failed_step}: {why}; {banks}"
+    return seq.message if failed is None else step_failure(failed, prefs())
 
 
 def minimum_bank_line(m: MinimumBank) -> str:
@@ -434,7 +438,7 @@ def sequence_result(seq: SequenceResult) -> tuple[str, str]:
         return f"NOT RUN: {seq.message}", "fail"
     if seq.outcome == "PASS":
         return f"{REACHED_END}; {NO_SEQUENCE_LIMIT}", ""
-    return f"FAIL at step {seq.first_failed_step}: {seq.message}", "fail"
+    return f"FAIL at step {seq.first_failed_step}: {_failure(seq)}", "fail"
 
 
 def stack_page(build: BuildResult) -> StackPage:
