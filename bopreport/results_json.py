@@ -17,7 +17,7 @@ from bopreport.inputs import LoadedWorkbook
 from bopreport.outcome import BuildResult, CalibrationResult, Check, SequenceResult, Verdict
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import SCENARIOS
-from bopreport.text.findings import sentence
+from bopreport.text.findings import reason_text, sentence
 from bopreport.text.outcome import message
 from bopreport.text.warnings import result_warnings
 
@@ -67,7 +67,7 @@ def results_json(build: BuildResult) -> dict[str, Any]:
         "shear_check": build.shear.to_dict() if build.shear else None,
         "accumulator_checks": [a.to_dict() for a in build.accumulator],
         "regulatory_quantities": build.regulatory.to_dict() if build.regulatory else None,
-        "accumulator_sizing": build.sizing.to_dict() if build.sizing else None,
+        "accumulator_sizing": build.sizing.to_dict(say=reason_text) if build.sizing else None,
         "verdict": build.verdict,
         "verdict_reason": build.verdict_reason,
         "defaults_used": list(params.defaults_used),

@@ -278,3 +278,30 @@ def test_a_verdict_reason_says_its_records_in_the_readers_units() -> None:
     parts = ("FAIL: the response times pass, but the ", f)
     assert reason_text(parts) == "FAIL: the response times pass, but the " + sentence(f)
     assert reason_text(parts, FIELD).endswith("(close-chamber pressure 1500 psi)")
+
+
+def test_a_composed_sentences_quantities_in_the_readers_units() -> None:
+    """A sizing note's pressures, temperatures and volumes: results.json keeps its psig,
+    degC and gal words; the report says them in its own units with the degree sign
+    (1 psi = 6894.757 Pa, 1 bar = 1e5 Pa, 1 US gal = 3.785411784 L)."""
+    from bopreport.simulation.findings import Quantity
+    from bopreport.text.findings import reason_text
+
+    note = (
+        "Precharge to set on deck at ",
+        Quantity(293.15, "degC"),
+        ": ",
+        Quantity(1000 * PSI_PA, "psig"),
+        ", delivering ",
+        Quantity(10 * 3.785411784e-3, "gal"),
+        ".",
+    )
+    assert (
+        reason_text(note) == "Precharge to set on deck at 20 degC: 1000 psig, delivering 10.0 gal."
+    )
+    assert reason_text(note, SI) == (
+        "Precharge to set on deck at 20 \u00b0C: 68.95 bar, delivering 37.85 L."
+    )
+    assert reason_text(note, FIELD) == (
+        "Precharge to set on deck at 20 \u00b0C: 1000 psi, delivering 10.00 gal."
+    )

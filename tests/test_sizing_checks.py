@@ -17,6 +17,7 @@ from bopreport.compliance.sizing import (
 )
 from bopreport.constants import P_ATM, PSI, US_GAL
 from bopreport.hydraulics.gas import nitrogen_property
+from bopreport.text.findings import reason_text
 from tests.test_standards_validation import EXAMPLE_6_FUNCTIONS, fahrenheit, fn
 
 ATM = P_ATM / PSI
@@ -171,11 +172,13 @@ def test_deck_precharge_for_a_subsea_bank():
     sizing = size_stack(
         EXAMPLE_6_FUNCTIONS, b, 15000 * PSI, {"MOP": 3890 * PSI}, 2186.8 * PSI, 293.15
     )
-    note = next(n for n in sizing.notes if n.startswith("Precharge to set on deck"))
+    note = next(
+        n for n in map(reason_text, sizing.notes) if n.startswith("Precharge to set on deck")
+    )
     assert f"{real:.0f} psig" in note
-    assert any("sea head at the stack, 2187 psi" in n for n in sizing.notes)
+    assert any("sea head at the stack, 2187 psi" in n for n in map(reason_text, sizing.notes))
     without = size_stack(EXAMPLE_6_FUNCTIONS, b, 15000 * PSI, {"MOP": 3890 * PSI}, 2186.8 * PSI)
-    assert any("Supply.deck_temperature not given" in n for n in without.notes)
+    assert any("Supply.deck_temperature not given" in n for n in map(reason_text, without.notes))
 
 
 def test_a_subsea_build_sizes_with_the_simulations_sea_head():
@@ -205,4 +208,5 @@ def test_a_subsea_build_sizes_with_the_simulations_sea_head():
     own = p.project.rated_working_pressure / 10.8 + sea  # 1389 + 2187 psi
     assert own > 1000 * PSI + sea / 2
     assert b.minimum_pressure == pytest.approx(own, rel=1e-12)
-    assert any(n.startswith("Precharge to set on deck at 20 degC") for n in sizing.notes)
+    notes = map(reason_text, sizing.notes)
+    assert any(n.startswith("Precharge to set on deck at 20 degC") for n in notes)

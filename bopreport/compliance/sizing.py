@@ -53,9 +53,11 @@ from bopreport.outcome import (
 )
 from bopreport.parameters import Bank as BankRow
 from bopreport.parameters import Parameters, StackFunction, Supply
+from bopreport.simulation.findings import Quantity, Reason
 from bopreport.simulation.requirement import ambient_pressures
 from bopreport.simulation.results import Result
 from bopreport.simulation.scenarios import CLOSING, OPENING
+from bopreport.text.findings import reason_text
 
 PUMP_START_FRACTION = 0.9  # Annex C Method C: charged at pump start, 0.9 x RWP
 FACTOR_16D2_A, FACTOR_16D2_B = 1.5, 1.4
@@ -593,18 +595,21 @@ def high_temperature_precharge(b: Bottles) -> BankCheck:
     )
     rwp = b.charge_pressure
     ok = hot < rwp  # type: ignore[operator]
+    parts: Reason = (
+        "precharge ",
+        Quantity(b.precharge_pressure, "psig"),  # type: ignore[arg-type]
+        " at ",
+        Quantity(b.temperatures[1], "degC"),  # type: ignore[arg-type]
+        " reads ",
+        Quantity(hot, "psig"),
+        " at ",
+        Quantity(b.temperatures[2], "degC"),  # type: ignore[arg-type]
+        f", {'below' if ok else 'NOT below'} the control system's RWP, its charge pressure ",
+        Quantity(rwp, "psig"),  # type: ignore[arg-type]
+        " (real N2, sealed bottle)",
+    )
     return BankCheck(
-        name,
-        hot,
-        rwp,
-        ok,
-        "secondary",
-        HIGH_TEMPERATURE_SOURCE,
-        f"precharge {b.precharge_pressure / PSI:.0f} psig at "  # type: ignore[operator]
-        f"{b.temperatures[1] - 273.15:.0f} degC reads {hot / PSI:.0f} psig at "  # type: ignore[operator]
-        f"{b.temperatures[2] - 273.15:.0f} degC, {'below' if ok else 'NOT below'} the "  # type: ignore[operator]
-        f"control system's RWP, its charge pressure {rwp / PSI:.0f} psig (real N2, "  # type: ignore[operator]
-        "sealed bottle)",
+        name, hot, rwp, ok, "secondary", HIGH_TEMPERATURE_SOURCE, reason_text(parts), parts
     )
 
 
@@ -678,7 +683,7 @@ def pump_recharge(b: Bottles) -> tuple[BankCheck, ...]:
     return pump_checks(b, 0.0 if missing else recharge_volume(b), missing)
 
 
-def _precharge_notes(b: Bottles) -> list[str]:
+def _precharge_notes(b: Bottles) -> list[Reason]:
     """Annex C: the precharge at the minimum temperature above 25 % of the charge."""
     if b.missing(three_temperatures=True):
         return []
@@ -688,9 +693,13 @@ def _precharge_notes(b: Bottles) -> list[str]:
     p1 = b.charge_pressure + b.atmospheric_pressure  # type: ignore[operator]
     ok = p_low > PRECHARGE_FLOOR * p1
     word = "above" if ok else "NOT above"
+    low = Quantity(p_low - b.atmospheric_pressure, "psig")
     return [
-        f"Precharge at the low temperature {(p_low - b.atmospheric_pressure) / PSI:.0f} psig is "
-        f"{word} 25 % of the charged pressure (Annex C, secondary)."
+        (
+            "Precharge at the low temperature ",
+            low,
+            f" is {word} 25 % of the charged pressure (Annex C, secondary).",
+        )
     ]
 
 
@@ -708,23 +717,34 @@ def deck_precharge(b: Bottles, deck_temperature: float) -> float:
     )
 
 
-def _deck_notes(b: Bottles, ambient: float, deck_temperature: float | None) -> list[str]:
+def _deck_notes(b: Bottles, ambient: float, deck_temperature: float | None) -> list[Reason]:
     """A subsea bank: the floors' sea head, and the precharge to set on deck."""
     if not ambient:
         return []
-    out = [
-        f"Subsea bank: pressures at depth; every function's own floor includes the sea "
-        f"head at the stack, {ambient / PSI:.0f} psi (the simulation's hydrostatics)."
+    out: list[Reason] = [
+        (
+            "Subsea bank: pressures at depth; every function's own floor includes the sea "
+            "head at the stack, ",
+            Quantity(ambient, "psi"),
+            " (the simulation's hydrostatics).",
+        )
     ]
     if deck_temperature is None or b.missing():
-        out.append("Precharge to set on deck: not computed (Supply.deck_temperature not given).")
+        out.append(("Precharge to set on deck: not computed (Supply.deck_temperature not given).",))
         return out
     deck = deck_precharge(b, deck_temperature)
     out.append(
-        f"Precharge to set on deck at {deck_temperature - 273.15:.0f} degC: "
-        f"{deck / PSI:.0f} psig, which reads the entered "
-        f"{b.precharge_pressure / PSI:.0f} psig at {b.temperatures[1] - 273.15:.0f} degC "  # type: ignore[operator]
-        "(real N2, sealed bottle; the sea head is in the at-depth value)."
+        (
+            "Precharge to set on deck at ",
+            Quantity(deck_temperature, "degC"),
+            ": ",
+            Quantity(deck, "psig"),
+            ", which reads the entered ",
+            Quantity(b.precharge_pressure, "psig"),  # type: ignore[arg-type]
+            " at ",
+            Quantity(b.temperatures[1], "degC"),  # type: ignore[arg-type]
+            " (real N2, sealed bottle; the sea head is in the at-depth value).",
+        )
     )
     return out
 
@@ -806,12 +826,17 @@ class BankReading:
     floor_head: float
     head_label: str
     temperatures: tuple[float | None, float | None, float | None]  # low, normal, high
-    notes: tuple[str, ...]
+    notes: tuple[Reason, ...]
     warnings: tuple[str, ...] = ()
 
 
 def _p(value: float) -> str:
     return f"{value / PSI:.0f} psi"
+
+
+def _q(value: float) -> Quantity:
+    """A pressure of a Banks row's note, said as results.json's ``_p`` says it."""
+    return Quantity(value, "psi")
 
 
 def bank_reading(bank: BankRow, params: Parameters) -> BankReading:
@@ -838,16 +863,18 @@ def bank_reading(bank: BankRow, params: Parameters) -> BankReading:
         _, stack_sea = ambient_pressures(params)
         column = hydrostatic_pressure(fl.density, pr.water_depth) if stack_sea else 0.0
         head = max(stack_sea - column, 0.0)
-        notes = (
-            f"Bank '{bank.name}' is at the surface: its pressures as entered (gauge)."
-            + (
-                f" The stack is subsea: each function's floor gains the sea head at the "
-                f"stack, {_p(stack_sea)}, less the control-fluid column down to it, "
-                f"{_p(column)}: {_p(head)} (a denser fluid's surplus is not credited)."
-                if stack_sea
-                else ""
-            ),
-        )
+        note: Reason = (f"Bank '{bank.name}' is at the surface: its pressures as entered (gauge).",)
+        if stack_sea:
+            note += (
+                " The stack is subsea: each function's floor gains the sea head at the stack, ",
+                _q(stack_sea),
+                ", less the control-fluid column down to it, ",
+                _q(column),
+                ": ",
+                _q(head),
+                " (a denser fluid's surplus is not credited).",
+            )
+        notes = (note,)
         temps = (sup.sizing_temperature_low, bank.temperature, sup.sizing_temperature_high)
         return BankReading(
             bank.charge,
@@ -864,21 +891,28 @@ def bank_reading(bank: BankRow, params: Parameters) -> BankReading:
     deck = sup.deck_temperature
     warnings: tuple[str, ...] = ()
     precharge = None
-    notes = [
-        f"Bank '{bank.name}' is subsea, at the sea head {_p(sea)} ({pr.water_depth:.0f} m of "
-        f"sea water): its charge and minimum operating pressure are read as above the sea "
-        f"and used at depth + {_p(sea)}; every function's own floor gains {_p(sea)}."
+    notes: list[Reason] = [
+        (
+            f"Bank '{bank.name}' is subsea, at the sea head ",
+            _q(sea),
+            f" ({pr.water_depth:.0f} m of sea water): its charge and minimum operating "
+            "pressure are read as above the sea and used at depth + ",
+            _q(sea),
+            "; every function's own floor gains ",
+            _q(sea),
+            ".",
+        )
     ]
     if bank.precharge is not None:
         if deck is None:
             precharge = bank.precharge
-            how = (
+            how: Reason = (
                 "Supply.deck_temperature is blank: taken at the seabed temperature, with no "
                 "cooling from the deck (a warmer deck leaves less precharge at depth, and "
-                "less usable fluid)"
+                "less usable fluid)",
             )
             warnings = (
-                f"stack accumulator sizing: subsea bank '{bank.name}': {how}; give "
+                f"stack accumulator sizing: subsea bank '{bank.name}': {how[0]}; give "
                 "Supply.deck_temperature (report 2.5)",
             )
         else:
@@ -886,14 +920,26 @@ def bank_reading(bank: BankRow, params: Parameters) -> BankReading:
                 bank.precharge, deck, bank.temperature, real_gas=real
             )
             how = (
-                f"set at {deck - 273.15:.0f} degC on deck, {_p(precharge)} at "
-                f"{bank.temperature - 273.15:.0f} degC ({'real N2' if real else 'ideal gas'}, "
-                "sealed bottle)"
+                "set at ",
+                Quantity(deck, "degC"),
+                " on deck, ",
+                _q(precharge),
+                " at ",
+                Quantity(bank.temperature, "degC"),
+                f" ({'real N2' if real else 'ideal gas'}, sealed bottle)",
             )
         notes.append(
-            f"Precharge {_p(bank.precharge)} as set on deck ({how}); the gas is sealed, so "
-            f"at depth it is {_p(precharge)} gauge from one atmosphere, "
-            f"{_p(precharge - sea)} above the sea (the precharge corrected by the sea head)."
+            (
+                "Precharge ",
+                _q(bank.precharge),
+                " as set on deck (",
+                *how,
+                "); the gas is sealed, so at depth it is ",
+                _q(precharge),
+                " gauge from one atmosphere, ",
+                _q(precharge - sea),
+                " above the sea (the precharge corrected by the sea head).",
+            )
         )
     minimum = bank.minimum_operating_pressure
     t = bank.temperature
@@ -982,12 +1028,18 @@ def _bank_sizing(
         floor = reading.minimum if reading.minimum is not None else reading.precharge
         law = " = V0 P0 (1/P1 - 1/P2), absolute pressures" if bank.gas_model == "isothermal" else ""
         notes += (
-            f"By its own gas law ({bank.gas_model}) the bank delivers "
-            f"{usable / US_GAL:.1f} gal from {_p(reading.charge)} down to {_p(floor)} "
-            f"(gauge at the bank){law}.",
+            (
+                f"By its own gas law ({bank.gas_model}) the bank delivers ",
+                Quantity(usable, "gal"),
+                " from ",
+                _q(reading.charge),
+                " down to ",
+                _q(floor),
+                f" (gauge at the bank){law}.",
+            ),
         )
     if bank.location == "subsea":
-        notes += ("Seabed temperature: the Annex C methods run at the one temperature.",)
+        notes += (("Seabed temperature: the Annex C methods run at the one temperature.",),)
     checks = tuple(c for c in sized.bank_checks if not c.name.startswith("pump recharge"))
     return replace(
         sized,
@@ -1044,21 +1096,25 @@ def sizing_by_bank(
         on_it = tuple(f for f in functions if feeds.get(f.name.strip()) == bank.name)
         own = any(f.simulated for f in on_it)
         sized.append(_bank_sizing(bank, on_it, params, _shear_candidate(shear) if own else None))
-    notes = []
+    notes: list[Reason] = []
     regulated = [b.name for b in params.stack.banks if b.kind != "accumulator"]
     if regulated:
         notes.append(
-            "Regulated sources hold their pressure at any flow, so they are not sized: "
-            + ", ".join(f"'{n}'" for n in regulated)
-            + "."
+            (
+                "Regulated sources hold their pressure at any flow, so they are not sized: "
+                + ", ".join(f"'{n}'" for n in regulated)
+                + ".",
+            )
         )
     names = {b.name for b in accumulators}
     off = [f.name for f in functions if feeds.get(f.name.strip()) not in names]
     if off:
         notes.append(
-            "Not sized on an accumulator bank (no supply, or a regulated one): "
-            + ", ".join(off)
-            + "."
+            (
+                "Not sized on an accumulator bank (no supply, or a regulated one): "
+                + ", ".join(off)
+                + ".",
+            )
         )
     governing = "; ".join(f"bank '{b.bank}': {b.governing or 'none computed'}" for b in sized)
     return AccumulatorSizing(

@@ -4,10 +4,11 @@ every method, and the 30 CFR 250.731(a)(4)/(5) quantities. SI throughout.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from bopreport.simulation.findings import Finding
+from bopreport.simulation.findings import Finding, Reason
 
 
 @dataclass(frozen=True)
@@ -263,7 +264,10 @@ class BankCheck:
     passed: bool | None  # None: not checked (``message`` says which input is missing)
     evidence: str
     source: str
-    message: str
+    message: str  # results.json's words for ``parts`` where it has them
+    # the message as composed, with its pressures and temperatures typed (the report
+    # says them in its units); () for a message with none
+    parts: Reason = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -286,7 +290,8 @@ class AccumulatorSizing:
     minimum_pressure: float | None  # [Pa] the governing minimum operating pressure
     minimum_pressure_basis: str  # which candidate governed it
     governing: str  # label of the governing row, "" when none could be computed
-    notes: tuple[str, ...] = ()
+    # words and typed quantities (text.findings.reason_text says them)
+    notes: tuple[Reason, ...] = ()
     precharge_optima: tuple[PrechargeOptimum, ...] = ()
     bank_checks: tuple[BankCheck, ...] = ()
     # sized on a Banks row (docs/compliance.md, "Sizing on the Banks sheet"): its name,
@@ -307,14 +312,16 @@ class AccumulatorSizing:
     banks: tuple[AccumulatorSizing, ...] = ()
     warnings: tuple[str, ...] = ()  # build warnings (results.json warnings[], page 1)
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self, *, say: Callable[[Reason], str]) -> dict[str, Any]:
+        """results.json ``accumulator_sizing``; ``say`` the notes' words in SI (the text
+        package's reason_text: this layer makes no sentences of its quantities)."""
         out = {
             "functions": [f.to_dict() for f in self.functions],
             "methods": [r.to_dict() for r in self.rows],
             "minimum_pressure_pa": self.minimum_pressure,
             "minimum_pressure_basis": self.minimum_pressure_basis,
             "governing": self.governing,
-            "notes": list(self.notes),
+            "notes": [say(n) for n in self.notes],
             "precharge_optima": [o.to_dict() for o in self.precharge_optima],
             "bank_checks": [c.to_dict() for c in self.bank_checks],
         }
@@ -330,7 +337,7 @@ class AccumulatorSizing:
                 "usable_m3": self.usable_volume,
             }
         if self.banks:
-            out["banks"] = [b.to_dict() for b in self.banks]
+            out["banks"] = [b.to_dict(say=say) for b in self.banks]
         return out
 
     @property

@@ -24,6 +24,9 @@ from typing import Any
 from bopreport.constants import BAR, FOOT, INCH, LBF, PSI, US_GAL
 from bopreport.simulation.scenarios import SCENARIOS
 from bopreport.text.numbers import (
+    CELSIUS as CELSIUS,  # re-exported: the report's one degree sign
+)
+from bopreport.text.numbers import (
     FORCE_UNITS,
     LENGTH_UNITS,
     PRESSURE_UNITS,
@@ -440,12 +443,3 @@ def simulated_name(name: str, simulated: bool) -> str:
     if not simulated or name.rstrip().lower().endswith("(simulated)"):
         return name
     return f"{name} (simulated)"
-
-
-CELSIUS = "\u00b0C"  # degrees Celsius, one spelling in the report (page 1's)
-
-
-def celsius(text: str) -> str:
-    """Words written for results.json (ASCII 'degC', compliance.sizing) with the report's
-    degree sign."""
-    return text.replace(" degC", f" {CELSIUS}")

@@ -9,13 +9,14 @@ from typing import TYPE_CHECKING
 from bopreport.report.format import (
     CELSIUS,
     DASH,
-    celsius,
     fmt_pressure,
     fmt_volume,
     or_dash,
+    prefs,
     scenario_title,
     simulated_name,
 )
+from bopreport.text.findings import reason_text
 
 if TYPE_CHECKING:
     from bopreport.outcome import AccumulatorSizing, RegulatoryQuantities, SizingRow
@@ -141,7 +142,7 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
                 + (DASH if r.bottles_installed is None else str(r.bottles_installed)),
                 status,
                 # a row that sized says which branch governed in its own column
-                "" if r.limited_by else celsius(r.message),
+                "" if r.limited_by else r.message,
             )
         )
         classes.append({None: "info", True: "pass", False: "fail"}[r.passed])
@@ -160,7 +161,7 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
             c.name,
             {None: "not checked", True: "PASS", False: "FAIL"}[c.passed],
             c.evidence,
-            celsius(c.message),
+            reason_text(c.parts, prefs()) if c.parts else c.message,
             c.source,
         )
         for c in s.bank_checks
@@ -171,7 +172,7 @@ def sizing_block(s: AccumulatorSizing | None) -> SizingBlock | None:
         tuple(classes),
         or_dash(s.minimum_pressure, fmt_pressure) + f" ({s.minimum_pressure_basis})",
         s.governing or "none: no method could be computed",
-        tuple(celsius(n) for n in s.notes),
+        tuple(reason_text(n, prefs()) for n in s.notes),
         optima,
         checks,
         tuple({None: "info", True: "pass", False: "fail"}[c.passed] for c in s.bank_checks),

@@ -85,10 +85,21 @@ class Finding:
         return self._key() == other._key()
 
 
-# A verdict's reason as the stages compose it: words without units, and the typed
-# records whose numbers the text package says in the reader's units (text.findings
-# reason_text), so no layer edits a sentence another wrote
-Reason = tuple["str | Finding", ...]
+@dataclass(frozen=True)
+class Quantity:
+    """A number inside a sentence a stage composes, in SI (``value``: Pa gauge for a
+    pressure, K for a temperature); ``kind`` how results.json says it (``psig``,
+    ``psi``, ``degC``; ``gal`` for a volume [m^3]). The text package says it in the
+    reader's unit."""
+
+    value: float
+    kind: Literal["psig", "psi", "degC", "gal"]
+
+
+# A sentence as the stages compose it (a verdict's reason, a sizing note): words without
+# units, and the typed records and quantities the text package says in the reader's
+# units (text.findings reason_text), so no layer edits a sentence another wrote
+Reason = tuple["str | Finding | Quantity", ...]
 
 
 @dataclass(frozen=True)

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from bopreport.constants import P_ATM, PSI
+from bopreport.constants import P_ATM, PSI, US_GAL
 from bopreport.outcome.stack import SequenceStepResult
-from bopreport.simulation.findings import Finding, Reason
+from bopreport.simulation.findings import Finding, Quantity, Reason
 from bopreport.text.numbers import (
+    CELSIUS,
     LENGTH_UNITS,
     PRESSURE_UNITS,
     VOLUME_UNITS,
@@ -335,10 +336,32 @@ def sentence(f: Finding, display: Display | None = None) -> str:
     return SENTENCES[f.code](f, display)
 
 
+def quantity_words(q: Quantity, display: Display | None = None) -> str:
+    """A composed sentence's number: as results.json says it (``1500 psig``, ``4 degC``),
+    or in the reader's pressure unit (4 figures) and with the degree sign."""
+    if q.kind == "degC":
+        return f"{q.value - 273.15:.0f} {'degC' if display is None else CELSIUS}"
+    if q.kind == "gal":
+        if display is None:
+            return f"{q.value / US_GAL:.1f} gal"
+        return in_unit(q.value, display.volume, VOLUME_UNITS, 4)
+    if display is None:
+        return f"{q.value / PSI:.0f} {q.kind}"
+    return in_unit(q.value, display.pressure, PRESSURE_UNITS, 4)
+
+
 def reason_text(parts: Reason, display: Display | None = None) -> str:
-    """A verdict's reason in words: SI (results.json ``verdict_reason``) when ``display``
-    is None, else its records in the reader's units."""
-    return "".join(p if isinstance(p, str) else sentence(p, display) for p in parts)
+    """A composed sentence (a verdict's reason, a sizing note) in words: SI
+    (results.json) when ``display`` is None, else its records and quantities in the
+    reader's units."""
+    return "".join(
+        p
+        if isinstance(p, str)
+        else quantity_words(p, display)
+        if isinstance(p, Quantity)
+        else sentence(p, display)
+        for p in parts
+    )
 
 
 def step_text(s: SequenceStepResult, display: Display | None = None) -> str:

@@ -15,6 +15,8 @@ from bopreport.constants import BAR, INCH, LBF, PSI, US_GAL
 PRESSURE_UNITS = {"psi": PSI, "bar": BAR, "MPa": 1.0e6, "kPa": 1.0e3}
 LENGTH_UNITS = {"in": INCH, "mm": 1.0e-3}
 VOLUME_UNITS = {"gal": US_GAL, "L": 1.0e-3}
+# degrees Celsius: one spelling in the report and the terminal (results.json: "degC")
+CELSIUS = "\u00b0C"
 FORCE_UNITS = {"kN": 1.0e3, "lbf": LBF, "klbf": 1.0e3 * LBF}
 
 
