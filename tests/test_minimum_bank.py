@@ -15,12 +15,13 @@ import math
 
 import pytest
 
+from bopreport.constants import PSI
 from bopreport.errors import SimulationError
 from bopreport.outcome.stack import SequenceResult
 from bopreport.parameters import Bank, StackSpec
 from bopreport.studies import sequences as S
 from bopreport.workbook.validate import load_parameters
-from tests.test_stack_sequence import GAL, PRECHARGE, SWEPT_CLOSE, boyle, stack_folder
+from tests.test_stack_sequence import GAL, PRECHARGE, SET_POINT, SWEPT_CLOSE, boyle, stack_folder
 
 BANK = Bank("b", charge=2e7, bottle_count=10, bottle_volume=0.04, precharge=7e6)
 
@@ -136,11 +137,19 @@ def test_results_json_and_the_sentence(studied):
     seq = dataclasses.replace(seq, minimum_banks=(found,))
     (d,) = seq.to_dict()["minimum_banks"]
     assert d["minimum_bottle_count"] == found.minimum and d["bottle_count_entered"] == 12
-    line = minimum_bank_line(found)
+    from bopreport.report.format import UnitPrefs, prefs, user_units
+    from bopreport.text.findings import sentence
+
+    with user_units(UnitPrefs(pressure="psi")):
+        line = minimum_bank_line(found)
+        said = sentence(found.failing_finding, prefs())
     assert f"{found.minimum} bottles for every step" in line
     assert f"{12 - found.minimum} to spare" in line
     assert f"with {found.minimum - 1}, step {found.failing_step}: " in line
-    assert found.failing_message and found.failing_message in line
+    # the failing step's outcome, in the report's unit (results.json keeps its words)
+    assert found.failing_message == sentence(found.failing_finding)
+    assert said.startswith("closed but did not seal") and said in line
+    assert f"{SET_POINT / PSI:.0f} psi" in said  # the Regulators row's set point
 
 
 @pytest.mark.parametrize("entered", [7, 31])
