@@ -28,7 +28,7 @@ StackType = Literal["surface", "subsea"]
 Preventer = Literal["ram", "annular"]
 RamType = Literal["shear", "blind_shear", "blind", "pipe", "vbr"]
 SupplyMode = Literal["regulated", "accumulator"]
-GasModel = Literal["isothermal", "adiabatic", "real", "real_adiabatic"]
+GasModel = Literal["isothermal", "adiabatic", "real", "real_adiabatic", "thermal"]
 VentLocation = Literal["reservoir", "sea"]
 # what the Supply sheet's pressures are measured from (workbook.references)
 PressureReference = Literal["surface_gauge", "above_ambient_at_bop"]
@@ -125,6 +125,9 @@ class Supply:
     bottle_count: int = 0
     gas_model: GasModel = "isothermal"
     polytropic_exponent: float | None = si("-", None)  # overrides the gas model's n when given
+    # the gas's thermal time constant tau (gas_model "thermal": Pourmovahed and Otis 1990;
+    # from the bottle's data sheet or a test, no default)
+    gas_time_constant: float | None = si("s", None)
     minimum_operating_pressure: float | None = si("Pa", None)
     regulator_drop: float = si("Pa", 0.0)  # pressure the regulator needs above its set point
     # the regulator's flow coefficient Cv, US gpm/psi^0.5 as on its data sheet (the model

@@ -8,7 +8,9 @@ pressure ``p1`` at the same temperature (slow, isothermal), leaving the gas volu
 record each in :data:`GAS_LAWS` (ideal or real nitrogen; isothermal or adiabatic
 discharge): ideal isothermal p V = const (Boyle); ideal adiabatic p V^n = const,
 n = 1.4 (or ``polytropic_exponent``); real isothermal p = p(rho, T), rho = m / V; real
-isentropic p = p(rho, s1), s1 = s(p1, T).
+isentropic p = p(rho, s1), s1 = s(p1, T); ``thermal``: the ideal gas whose temperature
+is a state that exchanges heat with the bottle wall through a thermal time constant tau
+(Pourmovahed and Otis 1990; :func:`thermal_pressure`, :func:`gas_temperature_rate`).
 
 :class:`Bank` defines that state once (precharge, gas mass, charge, the discharge law)
 with exact CoolProp calls; the accumulator sizing (``bopreport.compliance.accumulator``)
@@ -34,7 +36,7 @@ import numpy as np
 
 from bopreport.constants import P_ATM
 from bopreport.hydraulics.correlation import Correlation
-from bopreport.hydraulics.scalar import bank_gas_pressure_abs, bank_pressure
+from bopreport.hydraulics.scalar import bank_gas_pressure_abs, bank_pressure, smoothstep
 
 NITROGEN_GAMMA = 1.4  # ratio of specific heats of nitrogen as an ideal diatomic gas [-]
 _FLUID = "Nitrogen"  # CoolProp name; HEOS equation of state (Span et al. 2000)
@@ -63,6 +65,10 @@ class GasLaw:
     always_sized: bool = True
     # the CoolProp fluid of a real-gas law ("backend::name"; the bare name is HEOS)
     fluid: str = _FLUID
+    # the gas temperature is a state of the ODE that exchanges heat with the bottle wall
+    # through Supply.gas_time_constant (the ``thermal`` law); the static curve of such a
+    # law (Bank.pressure_abs_at, the sizing) is its no-heat limit, ``adiabatic``
+    heat_exchange: bool = False
 
     @property
     def correlation(self) -> Correlation:
@@ -110,6 +116,18 @@ GAS_LAWS: dict[str, GasLaw] = {
             real_gas=True,
             adiabatic=True,
             always_sized=False,  # sized only when the workbook chooses it
+        ),
+        GasLaw(
+            "thermal",
+            "ideal gas, thermal time constant",
+            "Pourmovahed_Otis_1990",
+            "Nitrogen, ideal gas, temperature a state: dT/dt = (T_wall - T)/tau"
+            " - (gamma - 1) T q / V (tau: Supply.gas_time_constant)",
+            "Pourmovahed, A., Otis, D. R. (1990), ASME J. Dyn. Sys. Meas. Control 112(1) 116-121",
+            real_gas=False,
+            adiabatic=True,  # its static curve (sizing): the no-heat limit
+            always_sized=False,
+            heat_exchange=True,
         ),
     )
 }
@@ -182,8 +200,11 @@ class Bank:
         (an "11 gal" bladder bottle holds 10 gal of gas)
     temperature : gas temperature at precharge and at charge [K]
     gas_model : a :data:`GAS_LAWS` name
-    polytropic_exponent : n for ``adiabatic`` [-]; default :data:`NITROGEN_GAMMA`
+    polytropic_exponent : n for ``adiabatic`` [-] (gamma of ``thermal``); default
+        :data:`NITROGEN_GAMMA`
     atmospheric_pressure : gauge reference [Pa]
+    time_constant : thermal time constant tau of the gas [s] (``thermal``; its static
+        curve, here, does not use it: the ODE's :class:`BankCurve` needs it)
     """
 
     precharge_pressure: float
@@ -193,6 +214,7 @@ class Bank:
     gas_model: str = "isothermal"
     polytropic_exponent: float | None = None
     atmospheric_pressure: float = P_ATM
+    time_constant: float | None = None
 
     def __post_init__(self) -> None:
         if self.gas_model not in GAS_LAWS:
@@ -211,6 +233,9 @@ class Bank:
         n = self.exponent
         if not (n >= 1.0 and math.isfinite(n)):
             raise ValueError(f"polytropic exponent {n!r} must be >= 1")
+        tau = self.time_constant
+        if tau is not None and not (tau > 0.0 and math.isfinite(tau)):
+            raise ValueError(f"gas time constant {tau!r} s must be positive")
 
     def absolute(self, p_gauge: float) -> float:
         """Absolute pressure [Pa] of a gauge pressure [Pa] at this bank's atmosphere."""
@@ -305,6 +330,7 @@ class BankSupply(Protocol):
     precharge_temperature: float | None
     gas_model: str
     polytropic_exponent: float | None
+    gas_time_constant: float | None
 
     @property
     def bank_volume(self) -> float: ...
@@ -334,7 +360,71 @@ def bank_from_supply(supply: BankSupply, temperature: float | None = None) -> Ba
         temperature=gas_temperature,
         gas_model=supply.gas_model,
         polytropic_exponent=supply.polytropic_exponent,
+        time_constant=supply.gas_time_constant,
     )
+
+
+# --------------------------------------------------------------- the thermal law
+# Pourmovahed, A., Otis, D. R. (1990), "An experimental thermal time-constant correlation
+# for hydraulic accumulators", ASME J. Dyn. Sys. Meas. Control 112(1) 116-121: the gas
+# exchanges heat with the bottle wall (at the charge temperature T_wall) as
+# m c_v dT/dt = (m c_v / tau)(T_wall - T) - p dV/dt. For the ideal gas (p V = m R T,
+# R / c_v = gamma - 1) that is dT/dt = (T_wall - T)/tau - (gamma - 1) T (dV/dt) / V, with
+# dV/dt = q the flow the bank delivers. tau -> 0 is the isothermal law, tau -> infinity
+# the adiabatic one (T V^(gamma - 1) constant). The real-gas form is not built.
+
+
+def thermal_pressure(
+    V_d: float, T: float, V1: float, V0: float, p1_abs: float, T1: float,
+    dv_exhaust: float, p_atm: float,
+) -> tuple[float, float, float]:  # fmt: skip
+    """Gauge pressure [Pa] of the ideal gas at temperature T [K] after the bank delivered
+    V_d [m^3], and its derivatives in V_d [Pa/m^3] and in T [Pa/K].
+
+    ``p = m R T / V = p1 (V1 / V) (T / T1)``: the gas mass from the charge state (p1_abs
+    [Pa] at V1 [m^3] and T1 [K]), V = V1 + V_d floored at 0.05 V1 as
+    :func:`~bopreport.hydraulics.scalar.bank_pressure`, whose collapse of an emptied bank
+    (beyond V0, over dv_exhaust) it shares.
+    """
+    V = V1 + V_d
+    floored = V < 0.05 * V1
+    if floored:
+        V = 0.05 * V1
+    p_abs = p1_abs * (V1 / V) * (T / T1)
+    dpV = 0.0 if floored else -p_abs / V
+    dpT = p_abs / T
+    p = p_abs - p_atm
+    if V <= V0:
+        return p, dpV, dpT
+    w, dw = smoothstep((V - V0) / dv_exhaust)
+    dw /= dv_exhaust
+    return p * (1.0 - w), dpV * (1.0 - w) - p * dw, dpT * (1.0 - w)
+
+
+def gas_temperature_rate(
+    T: float, V_d: float, q: float, V1: float, T_wall: float, tau: float, gamma: float
+) -> tuple[float, float, float, float]:
+    """dT/dt [K/s] of the bank's gas (the thermal time-constant law above) at temperature T
+    [K], fluid delivered V_d [m^3] and flow out of the bank q [m^3/s], and its
+    derivatives in T [1/s], V_d [K/(m^3 s)] and q [K/m^3].
+
+    ``dT/dt = (T_wall - T)/tau - (gamma - 1) T q / V``, V = V1 + V_d (floored at 0.05 V1
+    as the pressure is). Range: tau > 0 [s], gamma >= 1 [-].
+    """
+    V = V1 + V_d
+    floored = V < 0.05 * V1
+    if floored:
+        V = 0.05 * V1
+    k = (gamma - 1.0) / V
+    rate = (T_wall - T) / tau - k * T * q
+    dV = 0.0 if floored else k * T * q / V
+    return rate, -1.0 / tau - k * q, dV, -k * T
+
+
+def relaxed_temperature(T: float, T_wall: float, tau: float, dt: float) -> float:
+    """Gas temperature [K] after ``dt`` [s] at a fixed gas volume from T [K]: the exact
+    solution of dT/dt = (T_wall - T)/tau, ``T_wall + (T - T_wall) exp(-dt / tau)``."""
+    return T_wall + (T - T_wall) * math.exp(-dt / tau)
 
 
 class BankCurve:
@@ -356,6 +446,15 @@ class BankCurve:
         self.real = bank.is_real_gas
         self.stored_volume = bank.stored_volume  # fluid in the bank at charge [m^3]
         self._dv_exhaust = EXHAUST_WIDTH * self.V0
+        # the thermal law: the gas temperature is a state (T_wall the charge temperature,
+        # gamma the law's exponent, tau the data's)
+        self.thermal = bank.law.heat_exchange
+        self.T_wall = bank.temperature
+        self.tau = bank.time_constant
+        if self.thermal and self.tau is None:
+            raise ValueError(
+                "the thermal gas law needs the gas's thermal time constant (gas_time_constant)"
+            )
         # the fit's grid and coefficients (none for the ideal gas, whose law is closed-form)
         self._u0, self._h, self._nint = 0.0, 1.0, 0
         self._c3 = self._c2 = self._c1 = self._c0 = []
@@ -386,9 +485,33 @@ class BankCurve:
         (:func:`~bopreport.hydraulics.scalar.bank_gas_pressure_abs`)."""
         return bank_gas_pressure_abs(V, self.V1, self.p1_abs, self.n, *self._fit)
 
+    def pressure_at(self, V_d: float, T: float | None = None) -> tuple[float, float, float]:
+        """Gauge bank pressure [Pa] after delivering V_d [m^3] with the gas at T [K], and
+        its derivatives in V_d [Pa/m^3] and in T [Pa/K]: :func:`thermal_pressure` for the
+        thermal law (T required), else :meth:`pressure` (T not used, 0 for d/dT)."""
+        if not self.thermal:
+            return (*bank_pressure(V_d, *self._law), 0.0)
+        if T is None:
+            raise ValueError("the thermal gas law's pressure needs the gas temperature")
+        return thermal_pressure(
+            V_d, T, self.V1, self.V0, self.p1_abs, self.T_wall, self._dv_exhaust,
+            self.bank.atmospheric_pressure,
+        )  # fmt: skip
+
+    def temperature_rate(self, T: float, V_d: float, q: float) -> tuple[float, float, float, float]:
+        """:func:`gas_temperature_rate` of this bank (the thermal law only)."""
+        assert self.tau is not None
+        return gas_temperature_rate(T, V_d, q, self.V1, self.T_wall, self.tau, self.n)
+
+    def relaxed(self, T: float, dt: float) -> float:
+        """:func:`relaxed_temperature` of this bank's gas after ``dt`` [s] at rest."""
+        assert self.tau is not None
+        return relaxed_temperature(T, self.T_wall, self.tau, dt)
+
     def pressure(self, V_d: float) -> tuple[float, float]:
         """Gauge bank pressure [Pa] after delivering V_d [m^3], and its derivative
-        (:func:`~bopreport.hydraulics.scalar.bank_pressure`).
+        (:func:`~bopreport.hydraulics.scalar.bank_pressure`; for the thermal law its
+        no-heat limit, the adiabatic curve: the model reads :meth:`pressure_at`).
 
         Once the gas has expanded to V0 the bottles hold no fluid; the pressure then
         collapses to zero gauge over :data:`EXHAUST_WIDTH` x V0 (C1), so that the

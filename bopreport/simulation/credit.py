@@ -101,7 +101,11 @@ def assess(
     params = m.params
     t = np.linspace(t_contact, t_severed, SHEAR_SAMPLES)
     Y = evaluate(t)
-    p_src = min(m.source_pressure(float(V))[0] for V in Y[m.iVs])
+    T = Y[m.iT] if m.iT >= 0 else [None] * Y.shape[1]  # the thermal law's gas temperature
+    p_src = min(
+        m.source_pressure(float(V), 0.0, None if Tk is None else float(Tk))[0]
+        for V, Tk in zip(Y[m.iVs], T, strict=True)
+    )
     peak = m.shear.peak
     available, needed = chamber_pressures(params, peak, 0.0, p_src)
     required, _ = quasi_static_requirement(params, peak, 0.0)

@@ -50,8 +50,9 @@ class RunEnd:
 
 
 # ------------------------------------------------------------------ quasi-statics
-def quasi_static(m: Model, V_src: float) -> dict[str, float]:
-    """Static force balance with no flow at the bank state V_src (thesis eq. 48/49).
+def quasi_static(m: Model, V_src: float, T_gas: float | None = None) -> dict[str, float]:
+    """Static force balance with no flow at the bank state V_src (thesis eq. 48/49;
+    T_gas [K] the thermal gas law's gas temperature).
 
     Per operator: with ``operator_count`` N > 1 each operator carries these forces
     (the static pressures, and so the required regulator pressures, do not depend on
@@ -59,7 +60,7 @@ def quasi_static(m: Model, V_src: float) -> dict[str, float]:
     resisting_force, required_regulator_pressure, and for a pipe peak_shear_force and
     required_regulator_pressure_shear.
     """
-    p_src, _ = m.source_pressure(V_src)
+    p_src, _ = m.source_pressure(V_src, 0.0, T_gas)
     shear = m.shear.peak if m.shear is not None else 0.0
     b = static_balance(m.params, m.scenario.operation, p_src, shear)
     qs = {
@@ -120,7 +121,7 @@ def _stall(m: Model, end: RunEnd, qs: dict[str, float]) -> Finding:
         values["required"] = p_req
         if m.bank is not None:
             drawn = float(end.y_final[m.iVs])
-            p_bank = m.bank.pressure(drawn)[0]
+            p_bank = m.bank_pressure(drawn, m.gas_temperature(end.y_final))[0]
             if p_bank - m.reg_drop < p_req:  # the bank, not the set point, stopped it
                 values["bank"] = p_bank
                 values["drawn"] = drawn

@@ -27,8 +27,13 @@ its ``until`` (sealed, opened; else where it stopped): the next step ``after`` i
 commanded then, from the state the whole run left (the fluid the settling tail drew is
 already out of the bank, which can only slow the next step). Steps do not overlap (a
 step commanded before the earlier ones have reached their end is refused,
-:class:`StepsOverlap`), and between them nothing changes (no heat exchange of the
-bank's gas, no leak).
+:class:`StepsOverlap`), and between them nothing changes (no leak; no heat exchange of
+the bank's gas, except for the ``thermal`` gas law: its gas temperature, handed on
+with the fluid drawn, relaxes toward the wall's temperature at fixed volume over the
+wait from the end of the bank's last run to the next command,
+``T_wall + (T - T_wall) exp(-wait / tau)``, :meth:`BankCurve.relaxed
+<bopreport.hydraulics.gas.BankCurve.relaxed>`; steps that move together on such a bank
+are not built).
 """
 
 from __future__ import annotations
@@ -39,6 +44,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from bopreport.errors import SimulationError, SolverFault
+from bopreport.hydraulics.gas import GAS_LAWS, BankCurve, bank_curve_from_supply
 from bopreport.parameters import Parameters
 from bopreport.simulation.model import Model
 from bopreport.simulation.network import Member, run_together
@@ -204,16 +210,23 @@ def _bank_description(params: Parameters) -> tuple:
         s.bottle_count,
         s.gas_model,
         s.polytropic_exponent,
+        s.gas_time_constant,
     )
 
 
 @dataclass(frozen=True)
 class StackState:
     """The state a stack is left in: each moved function's last state, and the fluid
-    each bank has delivered since charge [m^3] (a bank not named: at charge)."""
+    each bank has delivered since charge [m^3] (a bank not named: at charge).
+
+    ``gas``: for a bank on the thermal gas law, its gas temperature [K] and when on the
+    experiment's timeline the bank was left so [s] (the end of its last run; a start
+    state's: the first command, 0); a bank not named: at its charge temperature.
+    """
 
     functions: Mapping[str, State] = field(default_factory=dict)
     drawn: Mapping[str, float] = field(default_factory=dict)
+    gas: Mapping[str, tuple[float, float]] = field(default_factory=dict)
 
 
 class StepFailed(SimulationError):
@@ -356,6 +369,7 @@ def run_experiment(
     first = start if start is not None else StackState()
     last = dict(first.functions)
     drawn = dict(first.drawn)
+    gas = dict(first.gas)
     ends: dict[str, float] = {}
     commands: dict[str, float] = {}
     out: list[StepResult] = []
@@ -380,14 +394,41 @@ def run_experiment(
         for j in group[1:]:
             ref = steps[j].reference or step_name(steps[j - 1], j - 1)
             commands[step_name(steps[j], j)] = commands[ref] + steps[j].delay
-        done = _run_group(stack, steps, group, commands, last, drawn)
+        done = _run_group(stack, steps, group, commands, last, drawn, gas)
         for r in done:
             out.append(r)
             last[r.step.function] = r.end
             drawn[r.bank] = r.end.delivered
             ends[step_name(r.step, r.index)] = r.end_time
+            if r.end.bank is not None and _thermal_bank(stack.functions[r.step.function]):
+                # the gas as the run left it, at the end of the run (its settling tail)
+                gas[r.bank] = (r.end.bank.gas_temperature, r.command_time + r.duration)
         i += len(group)
-    return ExperimentResult(experiment, first, tuple(out), StackState(last, drawn))
+    return ExperimentResult(experiment, first, tuple(out), StackState(last, drawn, gas))
+
+
+def _thermal_bank(params: Parameters) -> BankCurve | None:
+    """The bank curve of a function fed from a bank on the thermal gas law, else None."""
+    sup = params.supply
+    if sup.mode != "accumulator" or not GAS_LAWS[sup.gas_model].heat_exchange:
+        return None
+    return bank_curve_from_supply(sup, params.fluid.temperature)
+
+
+def _gas_at(
+    params: Parameters, bank: str, command: float, gas: Mapping[str, tuple[float, float]]
+) -> float | None:
+    """The thermal bank's gas temperature at a step's command [K]: as its last run left
+    it, relaxed at fixed volume over the wait since (none when the run's settling tail
+    outlasts the command); the charge temperature for a bank no step drew on. None for
+    the other gas laws (their temperature follows from the fluid drawn)."""
+    curve = _thermal_bank(params)
+    if curve is None:
+        return None
+    if bank not in gas:
+        return curve.T_wall
+    T, left_at = gas[bank]
+    return curve.relaxed(T, max(command - left_at, 0.0))
 
 
 def _run_group(
@@ -397,6 +438,7 @@ def _run_group(
     commands: dict[str, float],
     last: dict[str, State],
     drawn: dict[str, float],
+    gas: Mapping[str, tuple[float, float]],
 ) -> list[StepResult]:
     """A step alone (its function's own simulate), or the steps that move together as
     one coupled run on their banks (:func:`~bopreport.simulation.network.run_together`)."""
@@ -405,7 +447,8 @@ def _run_group(
         step = steps[i]
         params, bank = stack.functions[step.function], stack.banks[step.function]
         before = drawn.get(bank, 0.0)
-        state = _start_state(params, step, last.get(step.function), before)
+        T_gas = _gas_at(params, bank, commands[step_name(step, i)], gas)
+        state = _start_state(params, step, last.get(step.function), before, T_gas)
         try:
             result = simulate(params, step.scenario, t_end=step.horizon, start=state)
         except SolverFault:
@@ -416,6 +459,12 @@ def _run_group(
     functions = [steps[i].function for i in group]
     if len(set(functions)) < len(functions):
         raise ValueError("a function cannot move twice at once: " + ", ".join(functions))
+    for i in group:
+        if _thermal_bank(stack.functions[steps[i].function]) is not None:
+            raise ValueError(
+                f"step {step_name(steps[i], i)!r} moves with other steps on a bank with the"
+                " thermal gas law; steps that move together on it are not built yet"
+            )
     members, starts = [], []
     for i in group:
         step = steps[i]
@@ -462,16 +511,28 @@ def _command_time(step: Step, i: int, ends: dict[str, float], steps: Sequence[St
 
 
 def _start_state(
-    params: Parameters, step: Step, previous: State | None, drawn: float
-) -> State | None:
+    params: Parameters, step: Step, previous: State | None, drawn: float,
+    gas_temperature: float | None = None,
+) -> State | None:  # fmt: skip
     """The step's start: the state the function's last step left on its bank as it is
-    now, or rest on that bank (None: the model's own rest, on a bank at charge)."""
+    now, or rest on that bank (None: the model's own rest, on a bank at charge).
+    ``gas_temperature`` [K]: the thermal gas law's, as the bank is now (None: the other
+    laws, whose temperature follows from ``drawn``)."""
+    T = gas_temperature
     if previous is None:
-        if drawn == 0.0:
+        if drawn == 0.0 and (T is None or _charge_temperature(params) == T):
             return None
-        return State.at_rest(Model(params, step.scenario.id), drawn)
-    if previous.delivered == drawn:  # no other function drew on the bank since
+        return State.at_rest(Model(params, step.scenario.id), drawn, T)
+    same_gas = T is None or (previous.bank is not None and previous.bank.gas_temperature == T)
+    if previous.delivered == drawn and same_gas:  # the bank as the function's last step left it
         return previous
     model = Model(params, step.scenario.id)
-    bank = None if model.bank is None else bank_state(model.bank, drawn)
+    bank = None if model.bank is None else bank_state(model.bank, drawn, T)
     return dataclasses.replace(previous, delivered=drawn, bank=bank)
+
+
+def _charge_temperature(params: Parameters) -> float:
+    """The gas temperature of a thermal bank at charge [K] (its wall's)."""
+    curve = _thermal_bank(params)
+    assert curve is not None
+    return curve.T_wall

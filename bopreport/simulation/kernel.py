@@ -28,7 +28,8 @@ evaluator runs fast, and tests/test_kernel.py holds the two together; the laws a
 
 It covers the default lumped model (one rigid column per line) with Coulomb or
 Stribeck friction, entrained air, drag, the shear profile and a regulated or bank-fed
-supply. Anything else (LuGre friction, a subclass of Model such as the segmented lines)
+supply. Anything else (LuGre friction, the thermal gas law's temperature state, a
+subclass of Model such as the segmented lines)
 gets None from :func:`compiled_functions`, and the solver runs the Python reference.
 numba is optional (``pip install 'bopreport[fast]'``): without it, None as well.
 
@@ -130,8 +131,11 @@ def cached() -> bool:
 
 
 def supports(model: Model) -> bool:
-    """Whether the kernel evaluates this model's equations (else the Python reference)."""
-    return type(model) is Model and model.fr_model in ("coulomb", "stribeck")
+    """Whether the kernel evaluates this model's equations (else the Python reference).
+
+    The thermal gas law (its gas-temperature state, hydraulics.gas) is not compiled: a
+    model on it runs on the Python evaluator."""
+    return type(model) is Model and model.fr_model in ("coulomb", "stribeck") and model.iT < 0
 
 
 def compiled_functions(model: Model) -> tuple[Callable, Callable] | None:

@@ -12,13 +12,15 @@ column with one flow state; every node is a compressible volume.
 
 States (present ones only, in this order)::
 
-    x, v, p_C, p_O, Q_a, Q_b, Q_c, Q_d, p_U, p_D, V_src, V_in, z
+    x, v, p_C, p_O, Q_a, Q_b, Q_c, Q_d, p_U, p_D, V_src, V_in, T_gas, z
 
 x [m] ram travel from fully open (0) to rams meeting (S); v [m/s]; p [Pa] gauge;
 Q [m^3/s] in the direction of the operation's flow (source -> vent); V_src [m^3] fluid
 delivered by the source (for an accumulator it sets the bank pressure); V_in [m^3]
-fluid delivered into the pressurised chamber (the close volume); z [m] LuGre bristle
-deflection.
+fluid delivered into the pressurised chamber (the close volume); T_gas [K] the bank's
+gas temperature (the ``thermal`` gas law only: dT/dt = (T_wall - T)/tau - (gamma - 1) T
+Q_src / V_gas, :func:`~bopreport.hydraulics.gas.gas_temperature_rate`; the bank pressure
+then depends on V_src and T_gas); z [m] LuGre bristle deflection.
 
 Equations (I inertance, beta bulk modulus, dz rise in flow direction)::
 
@@ -187,6 +189,8 @@ class Model:
             self.bank = bank_curve_from_supply(sup, params.fluid.temperature)
         elif sup.mode != "regulated":
             raise ValueError(f"supply mode must be 'regulated' or 'accumulator', got {sup.mode!r}")
+        # the thermal gas law: the gas temperature is a state (T_gas)
+        self.thermal = self.bank is not None and self.bank.thermal
         self.reg_drop = sup.regulator_drop
         self.reg_eps = REGULATOR_SMOOTHING * max(self.p_set, 1.0e5)
         self.reg_av, self.reg_k = regulator_orifice(sup.regulator_cv, self.rho)
@@ -309,7 +313,7 @@ class Model:
     # ------------------------------------------------------------------ layout
     def _layout(self) -> None:
         names = ["x", "v", "p_C", "p_O"]
-        self.iQa = self.iQd = self.ipU = self.ipD = self.iz = -1
+        self.iQa = self.iQd = self.ipU = self.ipD = self.iz = self.iT = -1
         if self.la:
             self.iQa = len(names)
             names.append("Q_a")
@@ -346,52 +350,100 @@ class Model:
         names.append("V_src")
         self.iVin = len(names)
         names.append("V_in")
+        if self.thermal:  # only then: the other gas laws keep their layout
+            self.iT = len(names)
+            names.append("T_gas")
         if self.fr_model == "lugre":
             self.iz = len(names)
             names.append("z")
         self.state_names = tuple(names)
         self.n = len(names)
 
-    def source_pressure(self, V_src: float, q: float = 0.0) -> tuple[float, float]:
-        """Pressure at the regulator outlet [Pa] and d/dV_src (bank-fed regulator) with
-        the flow q [m^3/s] out of it (0: at rest, the static pressure)."""
-        return self.source_outlet(V_src, q)[:2]
+    def gas_temperature(self, y) -> float | None:
+        """The bank's gas temperature [K] in state ``y`` (the thermal law), else None."""
+        return float(y[self.iT]) if self.iT >= 0 else None
 
-    def source_outlet(self, V_src: float, q: float) -> tuple[float, float, float]:
+    def bank_pressure(self, V_src: float, T_gas: float | None = None) -> tuple[float, float, float]:
+        """Gauge bank pressure [Pa] at the account V_src [m^3] (and, for the thermal law,
+        the gas temperature T_gas [K]) and its derivatives in V_src and T_gas
+        (:meth:`BankCurve.pressure_at <bopreport.hydraulics.gas.BankCurve.pressure_at>`)."""
+        assert self.bank is not None
+        return self.bank.pressure_at(V_src, T_gas)
+
+    def source_pressure(
+        self, V_src: float, q: float = 0.0, T_gas: float | None = None
+    ) -> tuple[float, float]:
+        """Pressure at the regulator outlet [Pa] and d/dV_src (bank-fed regulator) with
+        the flow q [m^3/s] out of it (0: at rest, the static pressure); T_gas [K] the
+        bank's gas temperature (the thermal law)."""
+        return self.source_outlet(V_src, q, T_gas)[:2]
+
+    def source_outlet(
+        self, V_src: float, q: float, T_gas: float | None = None
+    ) -> tuple[float, float, float]:
         """Pressure at the regulator outlet [Pa] and its derivatives in V_src [Pa/m^3]
         and in the flow q out of the regulator [Pa s/m^3]
         (:func:`~bopreport.hydraulics.scalar.regulator_outlet`)."""
         if self.bank is None:
             return self.p_set, 0.0, 0.0
-        pb, dpb = self.bank.pressure(V_src)
+        pb, dpb, _ = self.bank.pressure_at(V_src, T_gas)
         return regulator_outlet(self.p_set, pb, dpb, self.reg_drop, self.reg_eps, q, self.reg_k)
 
-    def regulator(self, V_src: float) -> tuple[float, float, float, float, float, float] | None:
+    def regulator(
+        self, V_src: float, T_gas: float | None = None
+    ) -> tuple[float, float, float, float, float, float] | None:
         """The arguments of :func:`~bopreport.hydraulics.scalar.source_line_flow` after
         the line's own: ``(p_set, p_bank, dp_bank/dV, drop, eps, k)`` at the bank's
-        account V_src, for a regulator whose outlet falls with its flow (a cv); None for
-        one that holds its set point at any flow (the line then sees
-        :meth:`source_pressure`)."""
+        account V_src (and gas temperature T_gas, the thermal law), for a regulator whose
+        outlet falls with its flow (a cv); None for one that holds its set point at any
+        flow (the line then sees :meth:`source_pressure`)."""
         if not self.reg_k or self.bank is None:
             return None
-        pb, dpb = self.bank.pressure(V_src)
+        pb, dpb, _ = self.bank.pressure_at(V_src, T_gas)
         return self.p_set, pb, dpb, self.reg_drop, self.reg_eps, self.reg_k
 
     def _supply(self, s: list[float]) -> tuple[float, float, tuple | None]:
         """What the first line sees at state s: the source pressure and its derivative in
         V_src (at no flow), and :meth:`regulator` (the outlet at the line's flow)."""
-        reg = self.regulator(s[self.iVs])
+        T = s[self.iT] if self.iT >= 0 else None
+        reg = self.regulator(s[self.iVs], T)
         if reg is not None:  # the first line solves with the outlet at its flow (this
             # static outlet is what the lines read for nothing else: for the record)
             return regulator_outlet(*reg[:5], 0.0, reg[5])[0], 0.0, reg
         if self.bank is None:
             return self.p_set, 0.0, None
-        p, dp = self.source_pressure(s[self.iVs])
+        p, dp = self.source_pressure(s[self.iVs], 0.0, T)
         return p, dp, None
 
-    def static_pressures(self, V_src: float) -> tuple[float, float]:
+    def _temperature_partials(self, s: list[float], parts) -> None:
+        """Add d/dT_gas to the line partials (``(index, dict)`` entries) that depend on
+        V_src: the source pressure depends on the bank's state only through the bank
+        pressure, so dQ/dT = dQ/dV_src (dp_bank/dT) / (dp_bank/dV_src) (both 0 where an
+        emptied bank has collapsed)."""
+        _, dpV, dpT = self.bank_pressure(s[self.iVs], s[self.iT])
+        r = dpT / dpV if dpV != 0.0 else 0.0
+        for d in parts:
+            if isinstance(d, dict):
+                if self.iVs in d:
+                    d[self.iT] = d[self.iVs] * r
+            else:  # the segmented model's list of (index, value)
+                extra = [(self.iT, val * r) for j, val in d if j == self.iVs]
+                d.extend(extra)
+
+    def _jac_gas(self, J: np.ndarray, s: list[float], q: float, dq) -> None:
+        """Row of T_gas: d/dT, d/dV_src and the flow out of the bank's partials ``dq``
+        (a dict or (index, value) pairs)."""
+        assert self.bank is not None
+        iT = self.iT
+        _, dTT, dTV, dTq = self.bank.temperature_rate(s[iT], s[self.iVs], q)
+        J[iT, iT] += dTT
+        J[iT, self.iVs] += dTV
+        for j, val in dq.items() if isinstance(dq, dict) else dq:
+            J[iT, j] += dTq * val
+
+    def static_pressures(self, V_src: float, T_gas: float | None = None) -> tuple[float, float]:
         """Static pressures at the pressurised and the return chamber [Pa] (no flow)."""
-        p_src, _ = self.source_pressure(V_src)
+        p_src, _ = self.source_pressure(V_src, 0.0, T_gas)
         pP = p_src - self.rhog * (self.dz_a + self.lb.dz)
         pR = self.p_vent + self.rhog * (self.lc.dz + self.dz_d)
         return pP, pR
@@ -404,20 +456,25 @@ class Model:
     def _initial_state(self) -> None:
         self.y0 = self.rest_vector(0.0)
 
-    def rest_vector(self, delivered: float) -> np.ndarray:
+    def rest_vector(self, delivered: float, T_gas: float | None = None) -> np.ndarray:
         """The state vector at rest before the command, the source having delivered
         ``delivered`` [m^3] already (0: a fresh bank; a shared bank that earlier steps
         of a sequence drew on: their total, so the supply line holds the regulator's
-        outlet pressure at that bank state)."""
+        outlet pressure at that bank state). T_gas [K]: the thermal law's gas
+        temperature (None: the charge temperature, a bank at rest since charge)."""
         y = np.zeros(self.n)
         y[self.iVs] = delivered
-        _, pR0 = self.static_pressures(delivered)
+        if self.iT >= 0:
+            assert self.bank is not None
+            T_gas = self.bank.T_wall if T_gas is None else T_gas
+            y[self.iT] = T_gas
+        _, pR0 = self.static_pressures(delivered, T_gas)
         # Before the command both function lines are vented: both chambers at the
         # vent's static pressure; the supply line holds the source pressure up to the
         # closed SPM valve.
         p_chamber = pR0
         y[2] = y[3] = p_chamber
-        p_src0, _ = self.source_pressure(delivered)
+        p_src0, _ = self.source_pressure(delivered, 0.0, T_gas)
         p_vented = self.p_vent + self.rhog * self.dz_d  # at the SPM valve, vented through it
         if self.ipU >= 0:
             # the supply's half of U at the source pressure, the pressurised line's half
@@ -480,6 +537,9 @@ class Model:
                 sc[i] = Q_ref
             elif name.startswith("V_"):
                 sc[i] = V_ref
+            elif name == "T_gas":
+                assert self.bank is not None
+                sc[i] = self.bank.T_wall
             else:  # z
                 sc[i] = max(self.F_static, 1.0) / self.sig0
         return sc
@@ -536,6 +596,9 @@ class Model:
             out[self.ipD] = bD / self.VD * (Qc - Qd)
         out[self.iVs] = Qa
         out[self.iVin] = Qb
+        if self.iT >= 0:
+            assert self.bank is not None
+            out[self.iT] = self.bank.temperature_rate(s[self.iT], s[self.iVs], Qa)[0]
         # chambers (N in parallel)
         NAc, NAo = self.NAc, self.NAo
         VC = self.VC0 + NAc * x
@@ -601,6 +664,9 @@ class Model:
         J = np.zeros((self.n, self.n))
         parts = self._line_partials(t, s)
         (_, da, Qa), (_, db, Qb), (_, dc, Qc), (_, dd, Qd) = parts
+        if self.iT >= 0:
+            self._temperature_partials(s, [d for _, d, _ in parts])
+            self._jac_gas(J, s, Qa, da)
         # inertial flows: dQ/dt = Z/I (Q_t - Q)
         for ln, (iQ, d, _) in zip((self.la, self.lb, self.lc, self.ld), parts, strict=True):
             if ln is not None and iQ >= 0:
@@ -726,6 +792,8 @@ class Model:
             names.append(("z", "m"))
         # last, so that the columns before it keep their places in the CSV
         names.append(("p_close_face", "Pa"))
+        if self.iT >= 0:  # the thermal gas law only
+            names.append(("T_gas", "K"))
         return names
 
     def outputs(self, t: float, y: np.ndarray) -> list[float]:
@@ -734,7 +802,8 @@ class Model:
         x, v, pC, pO = s[0], s[1], s[2], s[3]
         Vs = s[self.iVs]
         Qa, Qb, Qc, Qd = self._flows(t, s)
-        p_src = self.source_outlet(Vs, Qa)[0]  # at the flow out of the regulator
+        T = self.gas_temperature(s)
+        p_src = self.source_outlet(Vs, Qa, T)[0]  # at the flow out of the regulator
         row = [x, v, pC, pO]
         if self.la is not None:
             row.append(s[self.ipU])
@@ -775,10 +844,12 @@ class Model:
             s[self.iVin],
         ]
         if self.bank is not None:
-            row.append(self.bank.pressure(Vs)[0])
+            row.append(self.bank_pressure(Vs, T)[0])
         if self.iz >= 0:
             row.append(z)
         row.append(self.face_pressures(v, pC, pO, Qb, Qc)[0])
+        if T is not None:
+            row.append(T)
         return row
 
     # ------------------------------------------------------------------ quasi-statics
@@ -790,7 +861,7 @@ class Model:
         side: min(chamber, node, static) - sum Z |Q| (lines.Lines.surges). See
         solver._Run._stall_margin.
         """
-        pPs, pRs = self.static_pressures(float(y[self.iVs]))
+        pPs, pRs = self.static_pressures(float(y[self.iVs]), self.gas_temperature(y))
         iP, iR = (2, 3) if self.closing else (3, 2)
         pP = max(float(y[iP]), pPs)
         pR = min(float(y[iR]), pRs)

@@ -10,7 +10,9 @@ whole account in its ``V_src`` slot, whose derivative is the sum of the supply f
 of all members on that bank (each member's regulator then sees the bank as all of them
 draw it down). Nothing else couples them: the stack workbook names no shared conduit,
 so each function's circuit is its own workbook's (a shared conduit's loss at the
-summed flow is not modelled; docs/model.md says so). A member's regulator with a flow
+summed flow is not modelled; docs/model.md says so). A bank on the thermal gas law
+(its gas temperature a state) is refused: its temperature would be one more shared
+state, which is not built. A member's regulator with a flow
 capacity (Supply.regulator_cv) throttles that member's own flow: one physical regulator
 feeding two members would pass their summed flow, which this run does not model (the
 stack's sequences refuse it, studies.sequences). Members on a regulated bank (an ideal
@@ -38,6 +40,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from bopreport.errors import SimulationError
+from bopreport.hydraulics.gas import GAS_LAWS
 from bopreport.parameters import Parameters
 from bopreport.simulation.diagnostics import EVENT_TEXT
 from bopreport.simulation.model import Model
@@ -114,6 +117,12 @@ def run_together(members: Sequence[Member], horizon: float) -> list[tuple[Result
     given = list(members)
     if len({m.name for m in given}) < len(given):
         raise ValueError("the members of a coupled run need distinct names")
+    for m in given:  # its gas temperature would be one state of the members on the bank
+        sup = m.params.supply
+        if sup.mode == "accumulator" and GAS_LAWS[sup.gas_model].heat_exchange:
+            raise ValueError(
+                f"{m.name}: a coupled run on a bank with the thermal gas law is not built yet"
+            )
     members = sorted(given, key=lambda m: m.command)  # joined in command order
     settings = members[0].params.solver
     wall0 = time.perf_counter()

@@ -230,7 +230,7 @@ class SegmentedModel(Model):
     def _initial_state(self) -> None:
         super()._initial_state()
         y, s = self.y0, self.y0.tolist()
-        p_src0 = self.source_pressure(0.0)[0]
+        p_src0 = self.source_pressure(0.0, 0.0, self.gas_temperature(y))[0]
         rhog, n = self.rhog, self.n_cells
         for pos, cells in self.cells.items():
             # hydrostatic from the end the line is held at: a from the source, b, c
@@ -317,6 +317,9 @@ class SegmentedModel(Model):
         Qs, QP, QR, _ = self._ends(Qt)
         out[self.iVs] = Qs
         out[self.iVin] = QP
+        if self.iT >= 0:
+            assert self.bank is not None
+            out[self.iT] = self.bank.temperature_rate(s[self.iT], s[self.iVs], Qs)[0]
         qC, qO, _, _, CC, CO = self._chambers(s, QP, QR)
         out[2] = qC / CC
         out[3] = qO / CO
@@ -335,6 +338,9 @@ class SegmentedModel(Model):
         J = np.zeros((self.n, self.n))
         Qt, parts = self._cell_flows(t, s, partials=True)
         k0 = self.k0
+        if self.iT >= 0:
+            self._temperature_partials(s, parts)
+            self._jac_gas(J, s, Qt[self.iQsrc - k0], parts[self.iQsrc - k0])
         for (iQ, *_, ZI), d in zip(self.branches, parts, strict=True):
             for j, val in d:
                 J[iQ, j] += ZI * val
@@ -378,7 +384,7 @@ class SegmentedModel(Model):
         line can stand above the chamber) and with each line's Joukowsky surge Z |Q| of
         its fastest cell (Z = rho c / A of that cell).
         """
-        pPs, pRs = self.static_pressures(float(y[self.iVs]))
+        pPs, pRs = self.static_pressures(float(y[self.iVs]), self.gas_temperature(y))
         side_p, side_r = ("a", "b"), ("c", "d")
         pP = max([float(y[self.iP]), pPs] + [float(y[i]) for i in self._side_nodes(side_p)])
         pR = min([float(y[self.iR]), pRs] + [float(y[i]) for i in self._side_nodes(side_r)])

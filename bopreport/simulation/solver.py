@@ -575,7 +575,7 @@ class _Run:
         """Positive once the ram is closed and the close-chamber pressure >= seal pressure,
         with the supply's static chamber pressure there too: a surge at the impact that
         overshoots a pressure the supply cannot hold is no seal."""
-        held, _ = self.m.static_pressures(float(y[self.m.iVs]))
+        held, _ = self.m.static_pressures(float(y[self.m.iVs]), self.m.gas_temperature(y))
         return margin_sealed(
             float(y[0]), self.m.x_closed, float(y[self.iP]), held, self.seal_pressure
         )
@@ -586,7 +586,7 @@ class _Run:
         if y[0] < m.x_closed:
             return -1.0
         q = max(abs(y[i]) for i in self.q_idx)
-        pP_static, _ = m.static_pressures(float(y[m.iVs]))
+        pP_static, _ = m.static_pressures(float(y[m.iVs]), m.gas_temperature(y))
         return margin_settled(
             float(y[0]), m.x_closed, float(q), self.q_stall, float(y[self.iP]), pP_static,
             SETTLED_PRESSURE_TOLERANCE,
@@ -690,7 +690,9 @@ class _Run:
         min_supply = peaks.get("min_bank_pressure", peaks["min_regulator_pressure"])
         findings += diagnostics.range_warnings(m, series)
         findings += diagnostics.cavitation_warnings(m, t, series)
-        qs = diagnostics.quasi_static(m, float(self.y_final[m.iVs]))
+        qs = diagnostics.quasi_static(
+            m, float(self.y_final[m.iVs]), m.gas_temperature(self.y_final)
+        )
         bank = series.get("p_bank")
         end = RunEnd(
             self.y_final,

@@ -55,7 +55,10 @@ class BankState:
     gas_pressure : gauge gas pressure [Pa] (the bank curve: the gas law, and the
         collapse of an emptied bank)
     gas_temperature : gas temperature [K] by the bank's gas law (the charge
-        temperature for the isothermal laws; no heat exchange between steps)
+        temperature for the isothermal laws); for the thermal law a state of the ODE,
+        which relaxes toward the wall's temperature between steps
+        (:meth:`BankCurve.relaxed <bopreport.hydraulics.gas.BankCurve.relaxed>`; the
+        other laws exchange no heat between steps)
     """
 
     fluid_drawn: float
@@ -100,7 +103,8 @@ class State:
         s = [float(u) for u in y]
         a, d = model.la is not None, model.ld is not None
         Vs = s[model.iVs]
-        p_src = model.source_pressure(Vs, s[model.iQsrc])[0]  # at the flow out of it
+        T = s[model.iT] if model.iT >= 0 else None  # the thermal gas law's temperature
+        p_src = model.source_pressure(Vs, s[model.iQsrc], T)[0]  # at the flow out of it
         p_pressurised = s[model.ipU] if a else p_src  # the pressurised line's SPM end
         p_return = s[model.ipD] if d else model.p_vent
         Qb, Qc = s[model.iQb], s[model.iQc]
@@ -122,21 +126,24 @@ class State:
             p_spm_open=p_open,
             p_spm_vent=s[model.ipD] if d else None,
             delivered=Vs,
-            bank=None if model.bank is None else bank_state(model.bank, Vs),
+            bank=None if model.bank is None else bank_state(model.bank, Vs, T),
             z=s[model.iz] if model.iz >= 0 else None,
         )
 
     @classmethod
-    def at_rest(cls, model: RestSlots, delivered: float = 0.0) -> State:
+    def at_rest(
+        cls, model: RestSlots, delivered: float = 0.0, gas_temperature: float | None = None
+    ) -> State:
         """Rest of ``model``'s function before its command, on a source that has
         already delivered ``delivered`` [m^3]: the ram at its start stop, both function
         lines vented, the supply line at the regulator's outlet pressure for that bank
         state, and the bank's gas state after that draw. A sequence's function that no
         earlier step moved starts here, on the bank the earlier steps left
-        (``delivered = 0`` is the model's own rest, the one-function start)."""
+        (``delivered = 0`` is the model's own rest, the one-function start).
+        ``gas_temperature`` [K]: the thermal gas law's (None: the charge temperature)."""
         if not delivered >= 0.0:
             raise ValueError(f"fluid delivered must be >= 0 m^3, got {delivered!r}")
-        return cls.from_model(model, model.rest_vector(delivered))
+        return cls.from_model(model, model.rest_vector(delivered, gas_temperature))
 
     def to_vector(self, model: StateSlots) -> np.ndarray:
         """This state as the initial state vector of ``model``'s operation.
@@ -169,6 +176,9 @@ class State:
         y[model.iVin] = 0.0  # the fluid into this step's pressurised chamber
         if model.iz >= 0:
             y[model.iz] = self.z
+        if model.iT >= 0:
+            assert self.bank is not None  # _check_fits
+            y[model.iT] = self.bank.gas_temperature
         return y
 
     def _check_fits(self, model: StateSlots) -> None:
@@ -182,7 +192,8 @@ class State:
                 state, model_has = ("has", "lacks") if here else ("lacks", "has")
                 raise ValueError(f"the start state {state} {what}, the model {model_has} it")
         if self.bank is not None and model.bank is not None:
-            p = model.bank.pressure(self.delivered)[0]
+            T = self.bank.gas_temperature if model.iT >= 0 else None
+            p = model.bank.pressure_at(self.delivered, T)[0]
             if not math.isclose(p, self.bank.gas_pressure, rel_tol=1e-9, abs_tol=1.0):
                 raise ValueError(
                     f"the start state's bank pressure {self.bank.gas_pressure:.6g} Pa is not"
@@ -209,33 +220,44 @@ class StateSlots(Protocol):
     iVs: int
     iVin: int
     iz: int
+    iT: int  # the thermal gas law's temperature state; -1 for the other laws
     p_vent: float
     beta: float
     air: float
     bank: BankCurve | None
 
-    def source_pressure(self, V_src: float, q: float = 0.0) -> tuple[float, float]: ...
+    def source_pressure(
+        self, V_src: float, q: float = 0.0, T_gas: float | None = None
+    ) -> tuple[float, float]: ...
 
 
 class RestSlots(StateSlots, Protocol):
     """A model that can give its rest state vector on a source that has delivered some
     fluid already (``simulation.model.Model.rest_vector``)."""
 
-    def rest_vector(self, delivered: float) -> np.ndarray: ...
+    def rest_vector(self, delivered: float, T_gas: float | None = None) -> np.ndarray: ...
 
 
 class _Line(Protocol):
     volume: float
 
 
-def bank_state(curve: BankCurve, fluid_drawn: float) -> BankState:
+def bank_state(
+    curve: BankCurve, fluid_drawn: float, gas_temperature: float | None = None
+) -> BankState:
     """The bank's gas state after delivering ``fluid_drawn`` [m^3] from charge.
 
     Pressure from the bank curve the ODE uses; temperature by the bank's gas law from
     the charge state (V1, T): polytropic ``T (V1 / V)^(n - 1)`` (n = 1 isothermal),
     real gas isothermal ``T``, real gas isentropic ``T(rho, s1)`` (CoolProp), at the gas
-    volume ``V = V1 + fluid_drawn`` (at most the bottles' V0).
+    volume ``V = V1 + fluid_drawn`` (at most the bottles' V0). The thermal law's
+    temperature is a state, ``gas_temperature`` [K] (required for it, unused otherwise).
     """
+    if curve.thermal:
+        if gas_temperature is None:
+            raise ValueError("the thermal gas law's bank state needs its gas temperature")
+        p = curve.pressure_at(fluid_drawn, gas_temperature)[0]
+        return BankState(fluid_drawn, p, gas_temperature)
     bank = curve.bank
     V = min(max(curve.V1 + fluid_drawn, 0.05 * curve.V1), curve.V0)
     if bank.law.real_gas and bank.law.adiabatic:

@@ -29,8 +29,8 @@ from bopreport.compliance.accumulator import pressure_after_delivery
 from bopreport.compliance.limits import governing_limits, horizon
 from bopreport.compliance.sizing import BankReading, bank_reading, bank_usable
 from bopreport.errors import SimulationError
+from bopreport.hydraulics.gas import GAS_LAWS, BankCurve, bank_from_supply
 from bopreport.hydraulics.gas import Bank as GasBank
-from bopreport.hydraulics.gas import BankCurve, bank_from_supply
 from bopreport.outcome.stack import (
     BankResult,
     MinimumBank,
@@ -235,6 +235,12 @@ def _plan(
             raise NotBuilt(
                 f"{_row(row)}: the workbook of '{row.function}' uses the segmented line model "
                 f"(Solver.line_segments > 1); steps on it are {NOT_BUILT}"
+            )
+        if params.supply.mode == "accumulator" and GAS_LAWS[params.supply.gas_model].heat_exchange:
+            raise NotBuilt(
+                f"{_row(row)}: bank '{fed.bank.name}' has the thermal gas law, whose time "
+                f"constant the Banks sheet does not carry; steps on it are {NOT_BUILT} (choose "
+                "another gas_model for the bank)"
             )
         planned.append(_Planned(row, function, params, fed.bank, fed.reading, fed.regulator))
     return planned

@@ -529,16 +529,35 @@ SUPPLY = ParameterSheet(
             "gas_model",
             "choice",
             "Nitrogen state: isothermal (n = 1), adiabatic (n = 1.4), real gas isothermal "
-            "or real gas isentropic (CoolProp).",
+            "or real gas isentropic (CoolProp), or thermal: ideal gas whose temperature "
+            "exchanges heat with the bottle wall through the thermal time constant "
+            "gas_time_constant (Pourmovahed and Otis 1990; between the isothermal and the "
+            "adiabatic law; the accumulator check sizes it adiabatic).",
             choices=get_args(P.GasModel),
             default="isothermal",
         ),
         Key(
             "polytropic_exponent",
             "float",
-            "Overrides the gas model's exponent n.",
+            "Overrides the gas model's exponent n (thermal: the ratio of specific heats).",
             default=None,
             valid=(1.0, 1.67),
+        ),
+        Key(
+            "gas_time_constant",
+            "float",
+            "Thermal time constant tau of the nitrogen in the bottles (gas_model = thermal): "
+            "the time the gas takes to come 63 % of the way back to the bottle wall's "
+            "temperature after a fast draw. From the bottle's data sheet or a test "
+            "(Pourmovahed and Otis 1990 correlate it with the bottle's size and pressure); "
+            "no default.",
+            "time",
+            "s",
+            default=None,
+            valid=POS,
+            open_low=True,
+            usual=(1.0, 1000.0),
+            required_when=when(supply_mode="accumulator", gas_model="thermal"),
         ),
         Key(
             "minimum_operating_pressure",
