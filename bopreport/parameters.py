@@ -165,6 +165,8 @@ class Supply:
         ]
         if self.bottle_count < 1:
             missing.append("bottle_count")
+        if self.gas_model == "thermal" and self.gas_time_constant is None:
+            missing.append("gas_time_constant")  # its law needs it (hydraulics.gas)
         return missing
 
     @property

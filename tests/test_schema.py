@@ -84,8 +84,13 @@ def test_accumulator_keys_are_the_bank_inputs():
     """required_when supply_mode = accumulator names exactly the inputs of a fully
     described bank (Supply.missing_bank_inputs, which validation asks)."""
     keys = {k.name for k in S.SUPPLY.keys if k.required_when is not None}
-    assert all(S.SUPPLY.key(k).required_when.keys == ("supply_mode",) for k in keys)
-    assert keys == set(Supply("accumulator", 1e6).missing_bank_inputs())
+    by_mode = {k for k in keys if S.SUPPLY.key(k).required_when.keys == ("supply_mode",)}
+    assert by_mode == set(Supply("accumulator", 1e6).missing_bank_inputs())
+    # the thermal gas law's time constant, required by its gas_model too
+    assert keys - by_mode == {"gas_time_constant"}
+    assert S.SUPPLY.key("gas_time_constant").required_when.keys == ("supply_mode", "gas_model")
+    thermal = Supply("accumulator", 1e6, gas_model="thermal").missing_bank_inputs()
+    assert set(thermal) == by_mode | {"gas_time_constant"}
 
 
 def test_required_when_text_is_the_docs_text():

@@ -122,7 +122,8 @@ GAS_LAWS: dict[str, GasLaw] = {
             "ideal gas, thermal time constant",
             "Pourmovahed_Otis_1990",
             "Nitrogen, ideal gas, temperature a state: dT/dt = (T_wall - T)/tau"
-            " - (gamma - 1) T q / V (tau: Supply.gas_time_constant)",
+            " - (gamma - 1) T q / V (tau: Supply.gas_time_constant; sized by its"
+            " adiabatic limit)",
             "Pourmovahed, A., Otis, D. R. (1990), ASME J. Dyn. Sys. Meas. Control 112(1) 116-121",
             real_gas=False,
             adiabatic=True,  # its static curve (sizing): the no-heat limit
@@ -450,11 +451,7 @@ class BankCurve:
         # gamma the law's exponent, tau the data's)
         self.thermal = bank.law.heat_exchange
         self.T_wall = bank.temperature
-        self.tau = bank.time_constant
-        if self.thermal and self.tau is None:
-            raise ValueError(
-                "the thermal gas law needs the gas's thermal time constant (gas_time_constant)"
-            )
+        self.tau = bank.time_constant  # None: the static (adiabatic) curve only
         # the fit's grid and coefficients (none for the ideal gas, whose law is closed-form)
         self._u0, self._h, self._nint = 0.0, 1.0, 0
         self._c3 = self._c2 = self._c1 = self._c0 = []

@@ -191,6 +191,11 @@ class Model:
             raise ValueError(f"supply mode must be 'regulated' or 'accumulator', got {sup.mode!r}")
         # the thermal gas law: the gas temperature is a state (T_gas)
         self.thermal = self.bank is not None and self.bank.thermal
+        if self.thermal and self.bank.tau is None:
+            raise ValueError(
+                "the thermal gas law needs the gas's thermal time constant "
+                "(Supply.gas_time_constant)"
+            )
         self.reg_drop = sup.regulator_drop
         self.reg_eps = REGULATOR_SMOOTHING * max(self.p_set, 1.0e5)
         self.reg_av, self.reg_k = regulator_orifice(sup.regulator_cv, self.rho)
@@ -313,7 +318,7 @@ class Model:
     # ------------------------------------------------------------------ layout
     def _layout(self) -> None:
         names = ["x", "v", "p_C", "p_O"]
-        self.iQa = self.iQd = self.ipU = self.ipD = self.iz = self.iT = -1
+        self.iQa = self.iQd = self.ipU = self.ipD = self.iz = -1
         if self.la:
             self.iQa = len(names)
             names.append("Q_a")
@@ -350,6 +355,7 @@ class Model:
         names.append("V_src")
         self.iVin = len(names)
         names.append("V_in")
+        self.iT = -1
         if self.thermal:  # only then: the other gas laws keep their layout
             self.iT = len(names)
             names.append("T_gas")

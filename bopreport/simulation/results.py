@@ -26,6 +26,8 @@ V_chamber_in        fluid delivered into the pressurised chamber(s) since t = 0,
                     over the operators [m^3]; line flows are totals too
 p_bank              accumulator bank pressure (accumulator supply only) [Pa]
 z                   LuGre bristle deflection (LuGre friction only) [m]
+T_gas               the bank's gas temperature (gas_model thermal only; the last
+                    column, after p_close_face) [K]
 ==================  =====================================================================
 """
 

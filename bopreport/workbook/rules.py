@@ -110,6 +110,8 @@ def _entered_bank(values: dict[str, Any]) -> P.Supply:
         accumulator_precharge_pressure=values.get("accumulator_precharge_pressure"),
         bottle_volume=values.get("bottle_volume"),
         bottle_count=values.get("bottle_count") or 0,
+        gas_model=values.get("gas_model") or "isothermal",
+        gas_time_constant=values.get("gas_time_constant"),
     )
 
 
@@ -156,7 +158,8 @@ def regulator_within_charge(c: Context) -> list[Issue]:
 
 
 # a set point the bank cannot hold through the stroke
-_GAS_EXPONENT = {"adiabatic": 1.4, "real_adiabatic": 1.4}  # else isothermal, n = 1
+# (thermal: its no-heat limit, the conservative side)
+_GAS_EXPONENT = {"adiabatic": 1.4, "real_adiabatic": 1.4, "thermal": 1.4}  # else n = 1
 
 
 def _close_volume(c: Context) -> float | None:

@@ -2010,7 +2010,8 @@ BANKS = TableSheet(
         Column(
             "gas_model",
             "choice",
-            "Nitrogen state (blank: the Supply sheet's gas_model).",
+            "Nitrogen state (blank: the Supply sheet's gas_model); thermal is not built "
+            "for the stack's sequences yet (this sheet carries no gas_time_constant).",
             default=None,
             choices=get_args(P.GasModel),
         ),
