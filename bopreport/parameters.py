@@ -581,6 +581,9 @@ class UncertaintyStudy:
     seed: int = 1
     confidence: float = si("-", 0.95)
     verdict_on: VerdictOn = "deterministic"
+    # samples of each stack sequence's total time (docs/uncertainty.md); None (blank): the
+    # samples above, at most SEQUENCE_SAMPLES_CAP (studies.sequence_spread); 0: not run
+    sequence_samples: int | None = None
 
 
 # ------------------------------------------------- measurements and calibration

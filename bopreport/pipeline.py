@@ -72,7 +72,8 @@ from bopreport.studies import Progress, calibration, quiet
 from bopreport.studies.acceptance import compare, measurements_result
 from bopreport.studies.paths import replace_path
 from bopreport.studies.regulator import pressure_margin, regulator_study
-from bopreport.studies.sequences import run_sequences
+from bopreport.studies.sequence_spread import sequence_spreads
+from bopreport.studies.sequences import FunctionLoader, run_sequences
 from bopreport.studies.uncertainty import quantile_verdict, uncertainty_study
 from bopreport.text.findings import reason_text
 from bopreport.text.warnings import scenario_notices, si_text
@@ -265,6 +266,8 @@ def build(
     measured = run_measurements(params, t_end, progress)
     sequences = run_stack_sequences(loaded, params, progress)
     verdict, reason = sequence_verdict((verdict, reason), sequences)
+    # information, after the verdict: no limit names a sequence
+    sequences = run_sequence_uncertainty(loaded, params, sequences, executor, samples, progress)
     regulatory, settings = regulatory_at_masp(
         params, results, tuple(margins), strictest, t_end, progress
     )
@@ -360,19 +363,13 @@ def regulatory_at_masp(
 # ------------------------------------------------------------ the stack's sequences
 
 
-def run_stack_sequences(
-    loaded: LoadedWorkbook, params: Parameters, progress: Progress = quiet
-) -> tuple[SequenceResult, ...]:
-    """The Sequences sheet's sequences on the stack's banks (none without the sheet).
-
-    Each function's Parameters are its one-function workbook's (read again from the
-    folder, the file the validation hashed), or this workbook's own for the
+def stack_loader(loaded: LoadedWorkbook, params: Parameters) -> FunctionLoader:
+    """A Functions row's own Parameters: its one-function workbook's (read again from the
+    folder, the file the validation hashed; once), or this workbook's own for the
     ``simulated`` row."""
-    stack = params.stack
-    if stack is None or not stack.sequences:
-        return ()
+    assert params.stack is not None
     read: dict[str, Parameters] = {}
-    hashes = dict(stack.files)  # the SHA-256 of each function workbook as validated
+    hashes = dict(params.stack.files)  # the SHA-256 of each function workbook as validated
 
     def load(function: StackFunction) -> Parameters:
         if not function.workbook:
@@ -389,8 +386,41 @@ def run_stack_sequences(
             read[function.workbook] = fp
         return read[function.workbook]
 
+    return load
+
+
+def run_stack_sequences(
+    loaded: LoadedWorkbook, params: Parameters, progress: Progress = quiet
+) -> tuple[SequenceResult, ...]:
+    """The Sequences sheet's sequences on the stack's banks (none without the sheet).
+
+    Each function's Parameters are its one-function workbook's (read again from the
+    folder, the file the validation hashed), or this workbook's own for the
+    ``simulated`` row."""
+    stack = params.stack
+    if stack is None or not stack.sequences:
+        return ()
     progress(f"simulating the stack's {len(stack.sequence_names)} sequence(s)")
-    return run_sequences(stack, load, params)
+    return run_sequences(stack, stack_loader(loaded, params), params)
+
+
+def run_sequence_uncertainty(
+    loaded: LoadedWorkbook,
+    params: Parameters,
+    sequences: tuple[SequenceResult, ...],
+    executor: Executor | None,
+    samples: int | None,
+    progress: Progress = quiet,
+) -> tuple[SequenceResult, ...]:
+    """Each sequence that ran with the Uncertainty sheet's spread of its total time
+    (``uncertainty``; docs/uncertainty.md, "A sequence's total time"), on the study's
+    executor; unchanged without Uncertainty rows or sequences."""
+    if params.study is None or params.stack is None or not sequences:
+        return sequences
+    load = stack_loader(loaded, params)
+    return sequence_spreads(
+        params.stack, sequences, params, load, params.study, executor, progress, samples
+    )
 
 
 def sequence_verdict(

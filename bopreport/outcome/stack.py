@@ -5,9 +5,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from bopreport.simulation.findings import Finding
+
+if TYPE_CHECKING:
+    from bopreport.outcome.studies import SequenceSpread
 
 # PASS: the step reached its end (sealed, opened); FAIL: it did not; NOT RUN: the
 # sequence was refused (a part of it the simulation does not build yet) or the step
@@ -152,6 +155,8 @@ class SequenceResult:
     first_failed_step: str | None
     message: str
     minimum_banks: tuple[MinimumBank, ...] = ()  # the minimum-bank study, per bank
+    # the Uncertainty sheet's inputs on this sequence's total time (None: not run)
+    uncertainty: SequenceSpread | None = None
 
     @property
     def fluid_drawn_m3(self) -> float:
@@ -167,6 +172,7 @@ class SequenceResult:
             "steps": [s.to_dict() for s in self.steps],
             "checks": [],  # no shipped limit names a sequence (no public source found)
             "minimum_banks": [m.to_dict() for m in self.minimum_banks],
+            "uncertainty": None if self.uncertainty is None else self.uncertainty.to_dict(),
         }
 
 

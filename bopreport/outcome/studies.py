@@ -217,3 +217,106 @@ class UncertaintyResult:
             "wall_time_s": self.wall_time,
             "executor": self.executor,
         }
+
+
+# ------------------------------------------------------- the sequences' total time
+
+
+@dataclass(frozen=True)
+class SequenceInput:
+    """How one Uncertainty row was used for one sequence: the sequence's functions it was
+    applied to (empty: not applied) and why (docs/uncertainty.md, "A sequence's total
+    time")."""
+
+    parameter: str
+    applied_to: tuple[str, ...]
+    note: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"parameter": self.parameter, "applied_to": list(self.applied_to),
+                "note": self.note}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class SequenceCorner:
+    """The sequence's total time with every applied input at an end of its range, the
+    latest of the corners run (a corner with a failed step is the latest)."""
+
+    corner: tuple[tuple[str, str, float], ...]  # (parameter, "low" | "high", value [SI])
+    how: str  # "all corners" | "one-at-a-time"
+    runs: int
+    total_time: float | None  # [s] None: a step failed at that corner
+    failed: int  # corners with a step that did not reach its end (or not simulated)
+    first_failed_step: str | None  # at the worst corner
+    bounded: bool  # every applied input uniform or triangular
+    unbounded: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "corner": [{"parameter": p, "end": e, "value_si": v} for p, e, v in self.corner],
+            "how": self.how,
+            "runs": self.runs,
+            "total_time_s": self.total_time,
+            "failed": self.failed,
+            "first_failed_step": self.first_failed_step,
+            "bounded": self.bounded,
+            "unbounded": list(self.unbounded),
+        }
+
+
+@dataclass(frozen=True)
+class SequenceSpread:
+    """The Uncertainty sheet's inputs applied to one sequence: the spread of its total
+    time [s] over the samples whose every step reached its end. A sample with a step
+    that did not is counted in ``failed`` (by its first failed step), never given a
+    time; one that could not be simulated, or that the stack refused (not run), in
+    ``not_simulated``. Information, not a verdict: no limit names a sequence."""
+
+    sequence: str
+    samples: int  # 0: not run (``note`` says why)
+    seed: int
+    confidence: float
+    method: str
+    nominal_total_time: float | None  # [s] the deterministic sequence's
+    nominal_outcome: str
+    total: Spread  # over the samples that reached the end
+    quantile_total_time: float | None  # [s] the confidence quantile of those; None: none
+    reached: int
+    failed: int
+    failed_steps: tuple[tuple[str, int], ...]  # (first failed step, samples)
+    not_simulated: int
+    total_times: tuple[float | None, ...]  # per sample; None: failed or not simulated
+    inputs: tuple[SequenceInput, ...]
+    worst: SequenceCorner | None
+    simulations: int
+    wall_time: float  # [s]
+    note: str = ""
+    failures: tuple[str, ...] = ()  # the first few messages of samples not simulated
+
+    @property
+    def ran(self) -> bool:
+        return self.samples > 0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "samples": self.samples,
+            "seed": self.seed,
+            "confidence": self.confidence,
+            "method": self.method,
+            "basis": "information: no limit names a sequence, so the spread is no verdict",
+            "note": self.note,
+            "nominal_total_time_s": self.nominal_total_time,
+            "nominal_outcome": self.nominal_outcome,
+            "total_time_s": self.total.to_dict(),
+            "quantile_total_time_s": self.quantile_total_time,
+            "reached_end": self.reached,
+            "failed_step": self.failed,
+            "failed_steps": [{"step": s, "samples": n} for s, n in self.failed_steps],
+            "not_simulated": self.not_simulated,
+            "total_times_s": list(self.total_times),
+            "inputs": [i.to_dict() for i in self.inputs],
+            "worst_case": None if self.worst is None else self.worst.to_dict(),
+            "simulations": self.simulations,
+            "wall_time_s": self.wall_time,
+            "failures": list(self.failures),
+        }

@@ -57,7 +57,10 @@ def distribution(inp: UncertainInput) -> stats.rv_continuous:
 
 def ppf(inp: UncertainInput, u: np.ndarray) -> np.ndarray:
     """Values [SI] at the probabilities ``u`` of the input's distribution truncated to its
-    valid range: F^-1(F(a) + u (F(b) - F(a)))."""
+    valid range: F^-1(F(a) + u (F(b) - F(a))). A degenerate row (low = high, which the
+    workbook refuses but a caller may build) is that value at every probability."""
+    if inp.low == inp.high:
+        return np.full(np.shape(u), float(inp.low))
     dist = distribution(inp)
     a, b = inp.support
     fa = float(dist.cdf(a)) if a is not None else 0.0

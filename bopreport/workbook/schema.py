@@ -1537,6 +1537,15 @@ STUDY = ParameterSheet(
             choices=get_args(P.VerdictOn),
             default="deterministic",
         ),
+        Key(
+            "sequence_samples",
+            "int",
+            "Samples of each stack sequence's total time (each one run of the whole "
+            "sequence); blank: samples, at most 16; 0: not run. Information only: no limit "
+            "names a sequence.",
+            default=None,
+            valid=(0, 100_000),
+        ),
     ),
     required=False,
 )

@@ -412,4 +412,5 @@ def study(
         seed=v["seed"],
         confidence=v["confidence"],
         verdict_on=v["verdict_on"],
+        sequence_samples=v.get("sequence_samples"),
     )
