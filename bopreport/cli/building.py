@@ -174,6 +174,7 @@ def _build_one(
 
         for line in summary_lines(result.uncertainty):
             click.echo(f"  {line}")
+        _print_sequence_spreads(result)
     measured = getattr(result, "measurements", None)
     if measured is not None:
         from bopreport.report.measurements import summary_line
@@ -227,6 +228,22 @@ def _print_sequences(result: Any) -> None:
     loaded = getattr(result, "loaded", None)
     with user_units(unit_prefs(loaded) if loaded is not None else UnitPrefs()):
         for line in timeline_lines(sequences) + function_lines(functions):
+            click.echo(f"  {line}")
+
+
+def _print_sequence_spreads(result: Any) -> None:
+    """Each stack sequence's total-time spread (the Uncertainty sheet on the sequence),
+    a line per sequence beside the scenario lines, in the workbook's units."""
+    sequences = getattr(result, "sequences", ())
+    if not any(getattr(s, "uncertainty", None) is not None for s in sequences):
+        return
+    from bopreport.report.answers import unit_prefs
+    from bopreport.report.format import UnitPrefs, user_units
+    from bopreport.report.stack import spread_lines
+
+    loaded = getattr(result, "loaded", None)
+    with user_units(unit_prefs(loaded) if loaded is not None else UnitPrefs()):
+        for line in spread_lines(sequences):
             click.echo(f"  {line}")
 
 

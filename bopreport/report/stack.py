@@ -122,6 +122,68 @@ def minimum_bank_line(m: MinimumBank) -> str:
     )
 
 
+def _short(parameter: str) -> str:
+    return parameter.rpartition(".")[2]
+
+
+def _corner_words(seq: SequenceResult) -> str:
+    """``worst corner 15.45 s (all 2 run, kinematic_viscosity high)``, or where a step
+    failed at it; a normal or lognormal row stands at 2 sigma: not a bound."""
+    u = seq.uncertainty
+    w = None if u is None else u.worst
+    if w is None:
+        return ""
+    how = f"all {w.runs} run" if w.how == "all corners" else "by the one-at-a-time runs"
+    where = ", ".join(f"{_short(p)} {end}" for p, end, _ in w.corner)
+    bound = "" if w.bounded else f"; {', '.join(map(_short, w.unbounded))} at 2 sigma: not a bound"
+    if w.total_time is None:
+        return (
+            f"worst corner: step {w.first_failed_step or '?'} failed ({w.failed} "
+            f"corner{'s' * (w.failed != 1)} with a failed step; {how}, {where}{bound})"
+        )
+    return f"worst corner {_t(w.total_time)} ({how}, {where}{bound})"
+
+
+def spread_line(seq: SequenceResult) -> str:
+    """The Uncertainty sheet's spread of a sequence's total time in one sentence
+    (terminal and section 2.6); "" when none was run. A sample with a failed step is
+    counted, never given a time; no limit names a sequence, so it is no verdict."""
+    u = seq.uncertainty
+    if u is None:
+        return ""
+    if not u.ran:
+        return f"total-time uncertainty {u.note}"
+    level = f"p{round(100 * u.confidence):d}"
+    if u.reached:
+        n = (
+            f"{u.samples} samples"
+            if u.reached == u.samples
+            else f"the {u.reached} of {u.samples} samples that reached their end"
+        )
+        head = (
+            f"total time {level} {_t(u.quantile_total_time)} over {n} (p05 "
+            f"{_t(u.total.p05)}, p50 {_t(u.total.p50)}; at the workbook values "
+            f"{_t(u.nominal_total_time)})"
+        )
+    else:
+        head = f"total time: none of {u.samples} samples reached its end"
+    counts = [f"{n} sample{'s' * (n != 1)} failed step {step}" for step, n in u.failed_steps]
+    if u.not_simulated:
+        counts.append(f"{u.not_simulated} could not be simulated")
+    if not counts:
+        counts.append("no sample failed a step")
+    elif u.reached:
+        counts[-1] += " (not in the quantiles)"
+    applied = [i.parameter for i in u.inputs if i.applied_to]
+    left = [i.parameter for i in u.inputs if not i.applied_to]
+    rows = f"rows applied: {', '.join(applied)}"
+    if left:
+        rows += f"; not applied: {', '.join(left)} (results.json says why)"
+    parts = [head, ", ".join(counts), _corner_words(seq), rows]
+    parts.append("information, not a verdict: no limit names a sequence")
+    return "; ".join(p for p in parts if p)
+
+
 STEP_HEADER = (
     "step",
     "function",
@@ -161,6 +223,12 @@ def timeline_lines(sequences: Sequence[SequenceResult]) -> list[str]:
     return lines
 
 
+def spread_lines(sequences: Sequence[SequenceResult]) -> list[str]:
+    """The terminal's line per sequence with a total-time spread, printed beside the
+    scenario study's lines."""
+    return [f"sequence {s.id}: {spread_line(s)}" for s in sequences if s.uncertainty is not None]
+
+
 @dataclass(frozen=True)
 class SequenceTable:
     """A sequence's timeline as the report prints it (section 2.6)."""
@@ -173,6 +241,7 @@ class SequenceTable:
     notes: tuple[str, ...]  # the failed steps' messages, or why it was not run
     figure: FigureRef | None = None  # its timeline (bars and bank pressure); None: not run
     minimum_banks: tuple[str, ...] = ()  # the minimum-bank study, a line per bank
+    spread: str = ""  # the Uncertainty sheet's spread of its total time (spread_line)
 
 
 def sequence_tables(
@@ -205,6 +274,7 @@ def sequence_tables(
                 notes,
                 figure,
                 tuple(minimum_bank_line(m) for m in seq.minimum_banks),
+                spread_line(seq),
             )
         )
     return tuple(out)
