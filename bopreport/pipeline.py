@@ -457,6 +457,14 @@ def function_verdict(
     ram); a check not applied leaves the verdict as it is (its message says why)."""
     failed = [(f, c) for f in functions for c in f.checks if c.passed is False]
     if not failed:
+        passed = sum(c.passed is True for f in functions for c in f.checks)
+        if passed and verdict[0] == "PASS":  # said, so the reason counts every check
+            plural = "s" if passed != 1 else ""
+            return verdict[0], (
+                *verdict[1],
+                f"; {passed} check{plural} of the stack's other functions within "
+                f"{'their' if plural else 'its'} limit{plural}",
+            )
         return verdict
     words = "; ".join(f"function '{f.id}': {c.name}: {c.message}" for f, c in failed)
     if verdict[0] == "FAIL":

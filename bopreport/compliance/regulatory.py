@@ -18,6 +18,13 @@ from dataclasses import replace
 
 import numpy as np
 
+from bopreport.compliance.checks import check_time
+from bopreport.compliance.limits import (
+    applicable_limits,
+    limits_in_set,
+    merge_limits,
+    shipped_limits,
+)
 from bopreport.compliance.sizing import bank_reading
 from bopreport.constants import PSI
 from bopreport.outcome import PressureMargin, RegulatoryQuantities, RegulatoryRow
@@ -328,7 +335,92 @@ def function_rows(
                 **times,
             )
         )
-    return relative_limit(tuple(out), _fastest_own(results))
+    return kind_limits(relative_limit(tuple(out), _fastest_own(results)), params)
+
+
+def kind_limits(rows: tuple[FunctionRow, ...], params: Parameters) -> tuple[FunctionRow, ...]:
+    """Each ram's and annular's time against the response-time limits for its kind on
+    this stack (stack type and bore: the workbook's; the limit set and Limits rows as
+    for the simulated function). The simulated function's own checks are its scenarios'
+    (results.json ``checks[]``), so its row takes none here.
+
+    A function a sequence stepped compares its seal time with a response-time limit and
+    its closing time with a closing-time limit, as a scenario does. A function with only
+    a given closing time (Functions closing_time) compares it with closing-time limits;
+    a response-time limit is then not applied, because a response time runs to seal-off
+    (API Spec 16D) and reading a closing time as one would be optimistic."""
+    p = params.project
+    pool = merge_limits(params.limits, limits_in_set(shipped_limits(), p.limit_set))
+    out = []
+    for r in rows:
+        if r.simulated or r.kind not in ("ram", "annular") or r.closing_time_s is None:
+            out.append(r)
+            continue
+        given = r.times_basis.startswith("given")
+        checks = []
+        applicable = applicable_limits(pool, p.stack_type, r.kind, p.bore_size)
+        if not applicable:  # e.g. a subsea annular: no public source gives a number
+            checks.append(
+                FunctionCheck(
+                    f"response time of a {p.stack_type} {r.kind}",
+                    r.seal_time_s,
+                    None,
+                    None,
+                    "not known",
+                    "none",
+                    "",
+                    f"not applied: no limit row applies to a {p.stack_type} {r.kind} of this "
+                    "bore in the limit set (none ships without a public source); add one on "
+                    "the Limits sheet with its source",
+                )
+            )
+        for lim in applicable:
+            standard = f"{lim.standard} {lim.edition.split(',')[0]}"
+            name = f"{standard} {r.kind} {lim.quantity}".replace("_", " ")
+            wording = lim.wording or "not known"
+            evidence = lim.evidence or ("secondary" if lim.secondary_source else "primary")
+            if given and lim.quantity == "response_time":
+                checks.append(
+                    FunctionCheck(
+                        name,
+                        None,
+                        lim.limit,
+                        None,
+                        wording,
+                        evidence,
+                        lim.source,
+                        "not applied: only a closing time is given (Functions closing_time); "
+                        "a response time runs to seal-off, so a closing time read as one "
+                        "would be optimistic (simulate the function in a sequence, or give "
+                        "its seal time from a test record)",
+                        standard,
+                    )
+                )
+                continue
+            (c,) = check_time(
+                (lim,),
+                r.id,
+                None if given else r.seal_time_s,
+                r.closing_time_s,
+                stack_type=p.stack_type,
+                preventer=r.kind,
+                bore_size=p.bore_size,
+            )
+            checks.append(
+                FunctionCheck(
+                    name,
+                    c.value,
+                    c.limit,
+                    c.passed,
+                    wording,
+                    evidence,
+                    lim.source,
+                    c.message,
+                    standard,
+                )
+            )
+        out.append(replace(r, checks=(*r.checks, *checks)))
+    return tuple(out)
 
 
 StepAt = tuple[str, SequenceStepResult]  # (sequence, step)

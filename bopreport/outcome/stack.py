@@ -189,6 +189,9 @@ class FunctionCheck:
     evidence: str  # "primary" | "secondary" | "none"
     source: str
     message: str
+    # a shipped or Limits-sheet row's standard and edition ("API Std 53 4th ed."), for the
+    # report's short citation; "" for a check no limit row gives (the relative limit)
+    standard: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         return {

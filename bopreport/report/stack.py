@@ -453,6 +453,8 @@ def _stack_check_limit(checks: Sequence[FunctionCheck]) -> tuple[str, bool]:
         return DASH, False
     secondary = c.evidence != "primary"
     mark = f" {SECONDARY_MARK}" if secondary else ""
+    if c.standard:  # a limit row: the number as the standard writes it
+        return f"{fmt_limit(c.limit_s or 0.0)}{mark} ({c.standard})", secondary
     return f"{fmt_time(c.limit_s or 0.0)}{mark} ({_source_id(c.source)})", secondary
 
 
