@@ -445,6 +445,8 @@ class Bank:
     minimum_operating_pressure: float | None = si("Pa", None)
     gas_model: GasModel = "isothermal"  # blank on the sheet: the Supply sheet's
     temperature: float = si("K", 293.15)  # gas where the bank sits (subsea: the seabed)
+    # the gas's thermal time constant tau (gas_model "thermal", Pourmovahed and Otis 1990)
+    time_constant: float | None = si("s", None)
     source: str = ""
 
 

@@ -81,6 +81,7 @@ FED = frozenset(
         "bottle_volume",
         "bottle_count",
         "gas_model",
+        "gas_time_constant",
     )
 )
 SHARED = "fluid."  # the rows a function with its own workbook may share: the fluids

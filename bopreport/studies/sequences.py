@@ -11,7 +11,8 @@ bank starts. Every sequence starts from its banks at charge.
 
 Built: steps that do not overlap in time (``after`` a step, or ``at`` a time after the
 steps before have ended), ram functions, banks at the surface or subsea (accumulator or
-regulated; a subsea bank read at depth, :func:`feed`),
+regulated; a subsea bank read at depth, :func:`feed`; on any gas law, the thermal one
+with the Banks row's time constant: its gas warms back toward the wall between steps),
 regulators that hold their set point at any flow and, on an accumulator bank, regulators
 with a flow capacity (cv: the outlet droops once the bank less the orifice loss at the
 flow falls below the set point, docs/model.md). Everything else is refused with the row
@@ -59,7 +60,7 @@ from bopreport.simulation.experiment import (
 from bopreport.simulation.findings import Finding, FindingCode
 from bopreport.simulation.model import Model
 from bopreport.simulation.requirement import ambient_pressures
-from bopreport.simulation.state import bank_state
+from bopreport.simulation.state import State, bank_state
 from bopreport.text.findings import sentence, step_failure
 from bopreport.units import quantity_text
 
@@ -161,6 +162,7 @@ def fed_parameters(params: Parameters, fed: Feed) -> Parameters:
             precharge_temperature=None,
             bottle_volume=None,
             bottle_count=0,
+            gas_time_constant=None,
             **common,
         )
     else:
@@ -173,19 +175,37 @@ def fed_parameters(params: Parameters, fed: Feed) -> Parameters:
             bottle_volume=bank.bottle_volume,
             bottle_count=int(bank.bottle_count or 0),
             gas_model=bank.gas_model,
+            gas_time_constant=bank.time_constant,  # the thermal law's tau (None: others)
             **common,
         )
     return dataclasses.replace(params, supply=supply)
 
 
-def bank_pressure(supply: Supply, drawn: float, model: Model | None = None) -> float:
+def bank_pressure(
+    supply: Supply, drawn: float, model: Model | None = None, gas_temperature: float | None = None
+) -> float:
     """Gauge gas pressure [Pa] of the bank after ``drawn`` [m^3] (a regulated source:
-    its pressure)."""
+    its pressure). ``gas_temperature`` [K]: the thermal gas law's, a state of the run
+    (None: its wall's, the charge temperature); the other laws' follows from ``drawn``."""
     if supply.mode != "accumulator":
         return supply.regulator_pressure
+    curve = model.bank if model is not None and model.bank is not None else None
+    if curve is None:
+        curve = BankCurve(bank_from_supply(supply))
+    if curve.thermal:
+        T = curve.T_wall if gas_temperature is None else gas_temperature
+        return curve.pressure_at(drawn, T)[0]
     if model is not None and model.bank is not None:
         return bank_state(model.bank, drawn).gas_pressure
-    return BankCurve(bank_from_supply(supply)).pressure(drawn)[0]
+    return curve.pressure(drawn)[0]
+
+
+def _gas_temperature(state: State | None) -> float | None:
+    """The bank's gas temperature [K] in a step's start or end state (None: a start at
+    the model's own rest, the bank at charge; or no bank)."""
+    if state is None or state.bank is None:
+        return None
+    return state.bank.gas_temperature
 
 
 @dataclass(frozen=True)
@@ -235,12 +255,6 @@ def _plan(
             raise NotBuilt(
                 f"{_row(row)}: the workbook of '{row.function}' uses the segmented line model "
                 f"(Solver.line_segments > 1); steps on it are {NOT_BUILT}"
-            )
-        if params.supply.mode == "accumulator" and GAS_LAWS[params.supply.gas_model].heat_exchange:
-            raise NotBuilt(
-                f"{_row(row)}: bank '{fed.bank.name}' has the thermal gas law, whose time "
-                f"constant the Banks sheet does not carry; steps on it are {NOT_BUILT} (choose "
-                "another gas_model for the bank)"
             )
         planned.append(_Planned(row, function, params, fed.bank, fed.reading, fed.regulator))
     return planned
@@ -369,7 +383,8 @@ def _run(sequence: str, planned: list[_Planned]) -> SequenceResult:
         message = f"every step reached its end; {total:.2f} s from the first command"
     else:
         message = step_failure(failed)
-    banks = _banks(planned, dict(ran.end_state.drawn))
+    gas = {b: T for b, (T, _) in ran.end_state.gas.items()}
+    banks = _banks(planned, dict(ran.end_state.drawn), gas)
     outcome = "PASS" if failed is None else "FAIL"
     return SequenceResult(
         sequence,
@@ -393,8 +408,10 @@ def _step_result(p: _Planned, ran: StepResult, on_stack: Stack) -> SequenceStepR
     result = ran.result
     params = on_stack.functions[p.step.function]
     model = Model(params, ran.step.scenario.id)
-    p_before = bank_pressure(params.supply, ran.drawn_before, model)
-    p_after = bank_pressure(params.supply, ran.end.delivered, model)
+    # the thermal law's gas as the step found it (relaxed over the wait before it) and
+    # left it (experiment.StackState.gas); the other laws' from the fluid drawn alone
+    p_before = bank_pressure(params.supply, ran.drawn_before, model, _gas_temperature(ran.start))
+    p_after = bank_pressure(params.supply, ran.end.delivered, model, _gas_temperature(ran.end))
     start_s, fluid = ran.command_time, ran.fluid_drawn
     closing = result.closing_time
     reached = ran.reached
@@ -456,7 +473,11 @@ def _step_finding(p: _Planned, ran: StepResult, before: float, after: float) -> 
     return Finding(code, where=p.step.action, parts=parts, values=values)
 
 
-def _banks(planned: list[_Planned], drawn: dict[str, float]) -> tuple[BankResult, ...]:
+def _banks(
+    planned: list[_Planned], drawn: dict[str, float], gas: dict[str, float]
+) -> tuple[BankResult, ...]:
+    """Each bank at charge and as the sequence left it (``gas``: a thermal bank's gas
+    temperature [K] at the end of its last run, not relaxed after it)."""
     out = []
     seen: dict[str, _Planned] = {}
     for p in planned:
@@ -468,7 +489,7 @@ def _banks(planned: list[_Planned], drawn: dict[str, float]) -> tuple[BankResult
                 id=name,
                 sequence=p.step.sequence,
                 initial_pressure_pa=bank_pressure(p.params.supply, 0.0),
-                final_pressure_pa=bank_pressure(p.params.supply, fluid),
+                final_pressure_pa=bank_pressure(p.params.supply, fluid, None, gas.get(name)),
                 fluid_drawn_m3=fluid,
                 usable_m3=bank_usable(p.bank, p.reading),
             )
@@ -535,9 +556,12 @@ def _static_guess(
         if step.seal_pressure_pa is not None:
             needs.append((drawn, step.seal_pressure_pa))
 
+    # the thermal law by its no-heat limit, adiabatic: the gas coldest, the bank lowest
+    # at every draw (the conservative limit, as the sizing takes it)
+    law = "adiabatic" if GAS_LAWS[bank.gas_model].heat_exchange else bank.gas_model
+
     def holds(n: int) -> bool:
-        gas = GasBank(precharge, charge, bank.bottle_volume * n, bank.temperature,
-                      bank.gas_model)  # fmt: skip
+        gas = GasBank(precharge, charge, bank.bottle_volume * n, bank.temperature, law)
         for d, p_seal in needs:
             p = pressure_after_delivery(gas, d)
             if p is None or p < p_seal:

@@ -2019,10 +2019,26 @@ BANKS = TableSheet(
         Column(
             "gas_model",
             "choice",
-            "Nitrogen state (blank: the Supply sheet's gas_model); thermal is not built "
-            "for the stack's sequences yet (this sheet carries no gas_time_constant).",
+            "Nitrogen state (blank: the Supply sheet's gas_model); thermal: the gas "
+            "exchanges heat with the bottle wall through time_constant (Pourmovahed and "
+            "Otis 1990), in the sequences; the sizing takes it adiabatic.",
             default=None,
             choices=get_args(P.GasModel),
+        ),
+        Column(
+            "time_constant",
+            "float",
+            "Thermal time constant tau of the bank's nitrogen (accumulator, gas_model "
+            "thermal, its own or the Supply sheet's: required; blank otherwise): the time "
+            "the gas takes to come 63 % of the way back to the bottle wall's temperature "
+            "after a fast draw, from the bottle's data sheet or a test (Pourmovahed and "
+            "Otis 1990).",
+            "time",
+            "s",
+            default=None,
+            valid=POS,
+            open_low=True,
+            usual=(1.0, 1000.0),
         ),
         Column(
             "temperature",

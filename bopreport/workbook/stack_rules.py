@@ -103,10 +103,15 @@ def _unique_names(
     return {n: r for n, (r, _) in seen.items()}
 
 
-def _banks(found: _Found, table: TableValues | None) -> dict[str, dict[str, Any]]:
+def _banks(
+    found: _Found, table: TableValues | None, supply_gas: str | None = None
+) -> dict[str, dict[str, Any]]:
+    """The Banks rows by name; ``supply_gas``: the Supply sheet's gas_model (a blank
+    gas_model on a row is it)."""
     banks = _unique_names(found, "Banks", "bank", table, "bank")
     for row, refs in _rows(table):
         name = safe_text(_name(row.get("bank")))
+        _time_constant(found, row, refs, name, supply_gas)
         if row.get("kind") == "accumulator":
             for key in ("bottle_count", "bottle_volume", "precharge"):
                 if row.get(key) is None:
@@ -140,6 +145,40 @@ def _banks(found: _Found, table: TableValues | None) -> dict[str, dict[str, Any]
                 "temperature",
             )
     return banks
+
+
+def _time_constant(
+    found: _Found, row: dict[str, Any], refs: dict[str, str], name: str, supply_gas: str | None
+) -> None:
+    """time_constant: required on an accumulator bank whose gas (its own gas_model, or
+    blank: the Supply sheet's) is the thermal law, whose ODE needs it (Pourmovahed and
+    Otis 1990, hydraulics.gas); given anywhere else it would not be used, so an error
+    too (a bank's tau is its bottles', never borrowed from the Supply sheet)."""
+    gas = row.get("gas_model") or supply_gas
+    thermal = row.get("kind") == "accumulator" and gas == "thermal"
+    tau = row.get("time_constant")
+    if thermal and tau is None:
+        found.error(
+            f"time_constant is required for the accumulator bank '{name}' on the thermal "
+            "gas law: its gas's thermal time constant, from the bottle's data sheet or a "
+            "test (no default is safe)",
+            "Banks",
+            refs,
+            "time_constant",
+        )
+    elif not thermal and tau is not None:
+        why = (
+            "a regulated source has no gas"
+            if row.get("kind") != "accumulator"
+            else f"its gas_model is {gas or 'isothermal'}"
+        )
+        found.error(
+            f"time_constant is used only on an accumulator bank with gas_model = thermal "
+            f"({why}); leave it blank",
+            "Banks",
+            refs,
+            "time_constant",
+        )
 
 
 def _regulators(
@@ -450,10 +489,11 @@ def check(
 
     ``load`` reads and validates a function workbook (validate.load_workbook); without
     it a function workbook is only resolved and hashed."""
-    del params  # the rules need only the tables; the signature is the other checks'
     stack = is_stack(tables)
     found = _Found()
-    banks = _banks(found, tables.get("Banks"))
+    supply = params.get("Supply")
+    supply_gas = None if supply is None else supply.values.get("gas_model")
+    banks = _banks(found, tables.get("Banks"), supply_gas)
     regulators = _regulators(found, tables.get("Regulators"), banks)
     functions, files = _functions(
         found, tables.get("Functions"), set(banks) | set(regulators), stack, path, load
