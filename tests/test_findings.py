@@ -259,6 +259,14 @@ def test_the_bank_check_in_si_and_in_gallons() -> None:
         "isothermal: 1350 psi left after 3.000 gal, at or above the required 1200 psi "
         "(usable 5.000 gal)"
     )
+    short = Finding(
+        "accumulator_check",
+        where="isothermal",
+        values={**values, "after": 1100 * PSI_PA, "passed": 0.0},
+    )
+    assert sentence(short, FIELD).startswith(
+        "isothermal: 1100 psi left after 3.000 gal, below the required 1200 psi"
+    )
     empties = Finding("accumulator_check", where="isothermal", values={**values, "passed": 0.0})
     empties = Finding(
         "accumulator_check",
