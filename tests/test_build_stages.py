@@ -8,6 +8,8 @@ the stages the docstring lists.
 
 from __future__ import annotations
 
+import pytest
+
 from benchmarks.build_stages import STAGES, stage_of
 from bopreport import pipeline
 from tests.conftest import THESIS
@@ -15,6 +17,7 @@ from tests.conftest import THESIS
 KNOWN = {stage for _, stage in STAGES} | {"regulator studies"}
 
 
+@pytest.mark.slow  # a whole thesis build (about 12 s)
 def test_every_line_of_a_thesis_build_has_a_stage():
     lines: list[str] = []
     pipeline.build(THESIS, lines.append)

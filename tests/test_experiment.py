@@ -429,6 +429,7 @@ def test_rams_together_on_an_ideal_source_are_each_a_ram_alone(thesis):
         assert s.result.closing_time == pytest.approx(alone.closing_time, rel=TOGETHER)
 
 
+@pytest.mark.slow  # runs several simulations or reads workbooks
 def test_rams_together_on_one_bank_slow_each_other(tmp_path):
     """Two rams on one bank of N bottles are one ram on N/2 (the intensive state): later
     than one ram alone on N, whose bank falls half as fast."""
@@ -480,6 +481,7 @@ def test_steps_with_delays_out_of_order_keep_their_own_results(tmp_path):
 # ----------------------------------------------------------------- the coupled run's workings
 
 
+@pytest.mark.slow  # runs several simulations or reads workbooks
 def test_a_member_commanded_later_joins_the_bank_as_the_others_left_it(tmp_path):
     """One bank, one account: a member commanded d seconds after its group's lead starts
     from the fluid the bank has delivered by then (the lead's account at its own t = d),

@@ -51,6 +51,7 @@ def test_the_shipped_subsea_example_states_its_reference_and_has_no_usual_warnin
     assert abs(loaded.parameters.supply.regulator_pressure / PSI - 5187) < 1e-9
 
 
+@pytest.mark.slow  # runs several simulations or reads workbooks
 def test_above_ambient_at_1500_m_is_the_surface_gauge_entry_plus_the_sea_head(
     tmp_path: Path,
 ) -> None:
@@ -130,6 +131,7 @@ def test_a_blank_reference_on_a_subsea_stack_is_a_warning_saying_what_is_assumed
     assert loaded.parameters.supply.regulator_pressure == pytest.approx(3000 * PSI)
 
 
+@pytest.mark.slow  # runs several simulations or reads workbooks
 def test_the_usual_range_of_a_set_point_is_above_the_ambient(tmp_path: Path) -> None:
     # 6500 psi gauge at 1500 m is 4313 psi above the sea: usual; 7200 psi is 5013: not
     # (the bank's own warnings on such a set point are not the point here)
@@ -144,6 +146,7 @@ def test_the_usual_range_of_a_set_point_is_above_the_ambient(tmp_path: Path) -> 
 # -------------------------------------------------------- a slip confirmed, not refused
 
 
+@pytest.mark.slow  # runs several simulations or reads workbooks
 def test_a_10_ms_spm_valve_is_refused_only_until_confirmed(tmp_path: Path) -> None:
     # 0.01 s is 5 x below the usual 0.05 s and usual as 0.01 min: a suspected slip, but a
     # fast electro-hydraulic SPM valve can shift in 10 ms
@@ -248,6 +251,7 @@ def test_a_seal_friction_in_newton_for_kilonewton_is_refused(tmp_path: Path) -> 
     assert any("5 kN" in e.message for e in errors)
 
 
+@pytest.mark.slow  # runs several simulations or reads workbooks
 def test_uncertainty_bounds_of_a_supply_pressure_follow_its_reference(tmp_path: Path) -> None:
     """An Uncertainty row on Supply.regulator_pressure is in the reference its value is:
     2900..3100 psi above ambient at 1500 m is 2900..3100 psi plus the sea head gauge to

@@ -257,6 +257,7 @@ def ram(tmp_path_factory):
 CLOSE = SequenceStep("s", "1", "bsr", "close", "at")
 
 
+@pytest.mark.slow  # runs several simulations or reads workbooks
 def test_a_sequence_on_a_regulator_with_a_cv_runs_and_droops(ram):
     steps = [CLOSE]
     held = run_sequence(
@@ -296,6 +297,7 @@ def test_one_regulator_with_a_cv_for_two_steps_that_move_together_is_not_built(r
 
 
 # ------------------------------------------------------------ the one-function workbook
+@pytest.mark.slow  # runs several simulations or reads workbooks
 def test_the_supply_sheets_regulator_cv_is_read_and_needs_a_bank(tmp_path):
     def add(value):
         def fn(wb):

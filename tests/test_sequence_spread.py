@@ -47,6 +47,9 @@ from tests.test_stack_sequence import (
     stack_folder,
 )
 
+# slow: the spread runs a sequence per sample; the fast subset leaves them out (README)
+pytestmark = pytest.mark.slow
+
 # the stack workbook's own ram (the simulated row) closes, then the ram of bsr.xlsx one
 # second after it has sealed
 OWN_THEN_BSR = [

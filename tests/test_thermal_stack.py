@@ -33,6 +33,10 @@ from tests.test_stack_sequence import (
     boyle,
 )
 
+# slow: each test reads or runs a stack workbook (a few seconds each); the fast
+# subset leaves them out (README)
+pytestmark = pytest.mark.slow
+
 GAL = 231.0 * 0.0254**3  # US gallon [m^3]
 GAMMA = 1.4  # nitrogen as an ideal diatomic gas: the thermal law's default exponent [-]
 BOTTLES = 12  # the test bank of tests/test_stack_sequence.py: a close leaves it well up
