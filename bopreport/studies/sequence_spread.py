@@ -36,7 +36,7 @@ import math
 import time
 from collections import Counter
 from collections.abc import Sequence
-from concurrent.futures import Executor, Future, as_completed
+from concurrent.futures import Executor
 
 import numpy as np
 
@@ -50,10 +50,10 @@ from bopreport.parameters import (
     UncertainInput,
     UncertaintyStudy,
 )
-from bopreport.studies import Count, Progress, quiet
+from bopreport.studies import Progress, quiet
 from bopreport.studies.sampling import design, with_sample
 from bopreport.studies.sequences import FunctionLoader, run_sequence
-from bopreport.studies.uncertainty import QUANTILE_METHOD, InlineExecutor, _spread
+from bopreport.studies.uncertainty import QUANTILE_METHOD, InlineExecutor, _spread, run_chunked
 
 # Blank Study.sequence_samples: the study's samples, at most this many. One sample is a
 # whole sequence (0.25-0.9 s each for the stack example's three sequences on this 2-core
@@ -191,24 +191,7 @@ def _run(
     label: str,
 ) -> list[Outcome]:
     chunks = [rows[i : i + CHUNK].tolist() for i in range(0, len(rows), CHUNK)]
-    futures: dict[Future, int] = {}
-    results: list[list[Outcome] | None] = [None] * len(chunks)
-    try:
-        for i, chunk in enumerate(chunks):
-            futures[executor.submit(run_rows, *args, chunk)] = i
-        done, last = 0, 0.0
-        for fut in as_completed(futures):
-            results[futures[fut]] = fut.result()
-            done += len(chunks[futures[fut]])
-            now = time.monotonic()
-            if now - last >= PROGRESS_EVERY or done == len(rows):
-                progress(Count(f"{label}: {done} of {len(rows)} runs", done, len(rows)))
-                last = now
-    except BaseException:
-        for fut in futures:
-            fut.cancel()
-        raise
-    return [o for chunk in results if chunk is not None for o in chunk]
+    return run_chunked(executor, run_rows, args, (), chunks, progress, label, "runs")
 
 
 def _later(a: Outcome, b: Outcome) -> bool:

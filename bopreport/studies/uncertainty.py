@@ -22,7 +22,7 @@ import signal
 import threading
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, Future, as_completed
 from typing import Any, Literal
 
@@ -145,19 +145,45 @@ def _run_rows(
     kernel: bool | Literal["cached"] = runs >= KERNEL_MIN_SIMULATIONS or (
         "cached" if runs >= KERNEL_CACHED_MIN_SIMULATIONS else False
     )
+    return run_chunked(
+        executor,
+        simulate_rows,
+        (params, inputs),
+        (scenarios, t_end, kernel),
+        chunks,
+        progress,
+        "uncertainty",
+        "samples",
+    )
+
+
+def run_chunked(
+    executor: Executor,
+    fn: Callable[..., list[Any]],
+    before: tuple,
+    after: tuple,
+    chunks: Sequence[list],
+    progress: Progress,
+    label: str,
+    unit: str,
+) -> list[Any]:
+    """``fn(*before, chunk, *after)`` for every chunk of rows through the executor, the
+    results in the chunks' order, flattened; a progress line as chunks end (at most every
+    PROGRESS_EVERY s); Ctrl-C (or any error) cancels what has not started. ``fn`` is a
+    module-level function, so a process pool can pickle it."""
+    total = sum(len(c) for c in chunks)
     futures: dict[Future, int] = {}
-    results: list[list[list[Outcome]] | None] = [None] * len(chunks)
+    results: list[list[Any] | None] = [None] * len(chunks)
     try:
         for i, chunk in enumerate(chunks):
-            fut = executor.submit(simulate_rows, params, inputs, chunk, scenarios, t_end, kernel)
-            futures[fut] = i
+            futures[executor.submit(fn, *before, chunk, *after)] = i
         done, last = 0, 0.0
         for fut in as_completed(futures):
             results[futures[fut]] = fut.result()
             done += len(chunks[futures[fut]])
             now = time.monotonic()
-            if now - last >= PROGRESS_EVERY or done == len(rows):
-                progress(Count(f"uncertainty: {done} of {len(rows)} samples", done, len(rows)))
+            if now - last >= PROGRESS_EVERY or done == total:
+                progress(Count(f"{label}: {done} of {total} {unit}", done, total))
                 last = now
     except BaseException:
         for fut in futures:
