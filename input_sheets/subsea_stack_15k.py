@@ -374,16 +374,17 @@ def _stack_values() -> dict:
 LAP = SS.LAP
 BANKS = [
     # bank, kind, location, bottles, bottle [gal], precharge [psi], charge [psi],
-    # minimum [psi], gas_model, temperature [degC], source
+    # minimum [psi], gas_model, time_constant [s] (the thermal law's only), temperature
+    # [degC], source
     ["surface unit", "accumulator", "surface", SURFACE_BOTTLES, 15, SURFACE_PRECHARGE,
-     SURFACE_CHARGE, SURFACE_MOP, "real", SS.T_SURFACE_C,
+     SURFACE_CHARGE, SURFACE_MOP, "real", None, SS.T_SURFACE_C,
      f"Assumed: the rig's HPU accumulator bank, {SURFACE_BOTTLES} x 15 gal, charged to 5000 "
      "psi (the HPU of the subsea example), precharge 2000 psi (40 % of the charge), minimum "
      "200 psi above the precharge (the former 30 CFR 250.735(a) rule, kept as a margin), "
      "at 20 degC on the rig. It feeds the annulars, valves and connector through the "
      "conduit (sized only: steps on them are not built)."],
     ["stack bottles", "accumulator", "subsea", STACK_BOTTLES, 15, DECK_PRECHARGE,
-     STACK_CHARGE, STACK_MOP, "real", SS.T_SEABED_C,
+     STACK_CHARGE, STACK_MOP, "real", None, SS.T_SEABED_C,
      f"The subsea example's bank read above the sea: charge {SS.CHARGE} psi gauge "
      f"(5000 psi HPU + control-fluid column) less the {P_SEA:.0f} psi sea = {STACK_CHARGE}; "
      f"minimum {SS.MOP} - {P_SEA:.0f} = {STACK_MOP} psi above the sea; precharge "
@@ -394,7 +395,7 @@ BANKS = [
      "limited by the pipe rams' 15,000 psi / 7.0 + the sea, needs 75); the conduit's "
      "recharge is not counted."],
     ["emergency bank", "accumulator", "subsea", EDS_BOTTLES, 15, DECK_PRECHARGE,
-     STACK_CHARGE, EDS_MOP, "real", SS.T_SEABED_C,
+     STACK_CHARGE, EDS_MOP, "real", None, SS.T_SEABED_C,
      f"Assumed: a dedicated EDS / autoshear bank on the lower stack (API Std 53), "
      f"{EDS_BOTTLES} x 15 gal, charged and precharged as the stack bottles (isolated from "
      f"them by a check valve). Minimum {EDS_MOP} psi above the sea: the pressure the casing "

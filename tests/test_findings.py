@@ -311,5 +311,5 @@ def test_a_composed_sentences_quantities_in_the_readers_units() -> None:
         "Precharge to set on deck at 20 \u00b0C: 68.95 bar, delivering 37.85 L."
     )
     assert reason_text(note, FIELD) == (
-        "Precharge to set on deck at 20 \u00b0C: 1000 psi, delivering 10.00 gal."
+        "Precharge to set on deck at 20 \u00b0C: 1000 psig, delivering 10.00 gal."
     )

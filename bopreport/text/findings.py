@@ -347,7 +347,10 @@ def quantity_words(q: Quantity, display: Display | None = None) -> str:
         return in_unit(q.value, display.volume, VOLUME_UNITS, 4)
     if display is None:
         return f"{q.value / PSI:.0f} {q.kind}"
-    return in_unit(q.value, display.pressure, PRESSURE_UNITS, 4)
+    shown = in_unit(q.value, display.pressure, PRESSURE_UNITS, 4)
+    # a gauge pressure keeps its mark where the unit has one (psig); bar and MPa are
+    # gauge throughout the report
+    return shown + "g" if q.kind == "psig" and display.pressure == "psi" else shown
 
 
 def reason_text(parts: Reason, display: Display | None = None) -> str:
