@@ -51,7 +51,20 @@ def invoke(args: Sequence[object], cwd: Path | None = None) -> subprocess.Comple
 
 
 def peak_rss() -> int:
-    """This process's peak resident memory so far [bytes] (Linux reports KiB)."""
+    """This process's peak resident memory so far [bytes].
+
+    Linux's VmHWM (/proc/self/status, KiB): the high-water mark of this process's own
+    memory, which starts afresh at exec. getrusage's ru_maxrss does not: Linux carries
+    the parent's resident size at the fork into it across exec (a runner started by a
+    pytest worker that had grown to 400 MB reported 400 MB whatever it did itself), so it
+    is only the fallback where /proc is missing."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
